@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ergocli.model.kinematics import KinematicsBatch, support_matrix
+from ergocli.model.kinematics import KinematicsBatch
 from ergocli.model.musculoskeletal import MusculoskeletalModel
 
 
@@ -34,8 +34,7 @@ class Load:
 
 def gravity_torques(model: MusculoskeletalModel, data: pin.Data, q: np.ndarray) -> np.ndarray:
     """Joint torques that hold the skeleton's own weight at q [N·m], shape (nv,)."""
-    zero = np.zeros(model.nv)
-    return pin.rnea(model.model, data, q, zero, zero).copy()
+    return model.kinematics(q, gravity=True, data=data).gravity[0]
 
 
 class LoadSet:
@@ -56,36 +55,18 @@ class LoadSet:
         ).reshape(len(loads), 6)
         self.weights = np.array([ld.mass_kg * gravity for ld in loads]).reshape(len(loads), 3)
         self.local = np.array([ld.local for ld in loads], dtype=bool)
-        self._zero = np.zeros(model.nv)
         frames = [model.model.frames[fid] for fid in self.frame_ids]
         self.joints = np.array([fr.parentJoint for fr in frames], dtype=np.intp)
         self.offsets = np.array([fr.placement.translation for fr in frames]).reshape(-1, 3)
         self.frame_rot = np.array([fr.placement.rotation for fr in frames]).reshape(-1, 3, 3)
-        self.support = support_matrix(model.model)[self.joints]
+        self.support = model.support[self.joints]
 
     def __len__(self) -> int:
         return len(self.frame_ids)
 
     def columns(self, data: pin.Data, q: np.ndarray) -> np.ndarray:
         """Generalized force of each load at q, (nv, n_loads) [N·m]: J_l^T [f_l; m_l]."""
-        model = self.model.model
-        out = np.empty((model.nv, len(self)))
-        if not len(self):
-            return out
-        pin.computeJointJacobians(model, data, q)
-        if self.local.any():
-            pin.updateFramePlacements(model, data)
-        for k, fid in enumerate(self.frame_ids):
-            w = self.wrenches[k]
-            if self.local[k]:
-                rot = data.oMf[fid].rotation
-                w = np.concatenate((rot @ w[:3], rot @ w[3:]))
-            else:
-                w = w.copy()
-            w[:3] += self.weights[k]
-            jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-            out[:, k] = np.reshape(jac, (6, -1)).T @ w
-        return out
+        return self.columns_batch(self.model.kinematics(q, data=data))[0]
 
     def columns_batch(self, kin: KinematicsBatch) -> np.ndarray:
         """:meth:`columns` for F postures from precomputed kinematics, (F, nv, n_loads).
@@ -106,15 +87,16 @@ class LoadSet:
             moment[:, local] = np.einsum("fkij,fkj->fki", rot[:, local], moment[:, local])
         force += self.weights
         wrench = np.concatenate((force, np.cross(p, force) + moment), axis=-1)
-        g = np.matmul(wrench, kin.jac) * self.support  # (F, n_loads, nv)
-        return g.transpose(0, 2, 1)
+        g = np.matmul(wrench, kin.jac) * self.support  # (F, n_loads, nv_pin)
+        return kin.to_speeds(g.transpose(0, 2, 1))
 
     def required(self, data: pin.Data, q: np.ndarray, scales: np.ndarray | None) -> np.ndarray:
         """Torques the muscles must produce at q [N·m]: g(q) - sum_l s_l J_l^T w_l."""
-        tau = pin.rnea(self.model.model, data, q, self._zero, self._zero).copy()
+        kin = self.model.kinematics(q, gravity=True, data=data)
+        tau = kin.gravity[0].copy()
         if len(self):
             s = np.ones(len(self)) if scales is None else np.asarray(scales, dtype=float)
-            tau -= self.columns(data, q) @ s
+            tau -= self.columns_batch(kin)[0] @ s
         return tau
 
 

@@ -159,10 +159,32 @@ BAD_OSIM = {
             "</PinJoint>", "</EllipsoidJoint>"),
         ["EllipsoidJoint 'knee'", "not supported"],
     ),
-    "spline_transform": (
-        _chain_with('<LinearFunction><coefficients>0.02 0.0</coefficients></LinearFunction>',
-                    "<SimmSpline><x>-1 0 1</x><y>0 0.01 0.03</y></SimmSpline>"),
-        ["TransformAxis 'translation2'", "joint 'hip' axis translation2", "SimmSpline"],
+    "transform_of_two_coordinates": (
+        _chain_with('<TransformAxis name="translation2"><coordinates>hip_flex</coordinates>',
+                    '<TransformAxis name="translation2"><coordinates>hip_flex hip_rot'
+                    "</coordinates>"),
+        ["TransformAxis 'translation2'", "joint 'hip' axis translation2", "several coordinates"],
+    ),
+    "coupling_of_two_coordinates": (
+        _chain_with("</JointSet>",
+                    '</JointSet><ConstraintSet name="constraintset"><objects>'
+                    '<CoordinateCouplerConstraint name="rhythm"><coupled_coordinates_function>'
+                    "<Constant><value>0</value></Constant></coupled_coordinates_function>"
+                    "<independent_coordinate_names>hip_flex knee_flex"
+                    "</independent_coordinate_names><dependent_coordinate_name>hip_rot"
+                    "</dependent_coordinate_name></CoordinateCouplerConstraint></objects>"
+                    "</ConstraintSet>"),
+        ["CoordinateCouplerConstraint 'rhythm'", "exactly one independent coordinate"],
+    ),
+    "coupling_of_unknown_coordinate": (
+        _chain_with("</JointSet>",
+                    '</JointSet><ConstraintSet name="constraintset"><objects>'
+                    '<CoordinateCouplerConstraint name="rhythm"><coupled_coordinates_function>'
+                    "<Constant><value>0</value></Constant></coupled_coordinates_function>"
+                    "<independent_coordinate_names>hip_flexion</independent_coordinate_names>"
+                    "<dependent_coordinate_name>hip_rot</dependent_coordinate_name>"
+                    "</CoordinateCouplerConstraint></objects></ConstraintSet>"),
+        ["couplings[0].independent", "hip_flexion", "hip_flex"],
     ),
     "force_changes_balance": (
         _chain_with('<ForceSet name="forceset"><objects>',

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ergocli.model.coordinates import CoordinateMap
 from ergocli.model.skeleton import coordinate_map
 
 
@@ -24,9 +25,20 @@ class KinematicsBatch:
     Attributes:
         rot: Joint rotations in world, (F, njoints, 3, 3).
         trans: Joint origins in world [m], (F, njoints, 3).
-        jac: WORLD-frame joint Jacobians stacked (Pinocchio's data.J), (F, 6, nv).
-        gravity: Gravity torques g(q) [N·m], (F, nv), or None if not asked for.
-        q: The postures, (F, nq) (muscle paths that change with the posture need them).
+        jac: WORLD-frame joint Jacobians stacked (Pinocchio's data.J, mimic joints added to
+            their carriers), one column per Pinocchio velocity, (F, 6, nv_pin).
+        gravity: Gravity torques g(q) per speed of the posture [N·m], (F, nv), or None if not
+            asked for.
+        q: The postures, (F, nv) (muscle paths that change with the posture need them).
+        coords: Every model coordinate's value (those following a coupling included),
+            (F, n_all); the same array as ``q`` when the two coincide.
+        rates: d(coords)/d(speeds), (F, n_all, nv), or None for the identity.
+        speed_map: S = d(Pinocchio q)/d(speeds), (F, nv_pin, nv), or None for the identity.
+
+    A generalized force computed against Pinocchio's velocities (``jac`` with a Pinocchio
+    support mask) is one per speed after :meth:`to_speeds`. It has to be computed that way,
+    not with ``jac @ S``: one coordinate can move joints on several branches of the tree (a
+    coupling), and a point is moved only by the joints supporting it.
     """
 
     rot: np.ndarray
@@ -34,14 +46,28 @@ class KinematicsBatch:
     jac: np.ndarray
     gravity: np.ndarray | None
     q: np.ndarray | None = None
+    coords: np.ndarray | None = None
+    rates: np.ndarray | None = None
+    speed_map: np.ndarray | None = None
+
+    def to_speeds(self, per_pin: np.ndarray) -> np.ndarray:
+        """Map generalized forces (F, nv_pin, ...) to the posture's speeds (F, nv, ...)."""
+        if self.speed_map is None:
+            return per_pin
+        return np.einsum("fkv,fk...->fv...", self.speed_map, per_pin)
 
     def points(self, joint: np.ndarray, local: np.ndarray) -> np.ndarray:
         """World positions (F, n, 3) of points given in their joints' frames [m]."""
         return np.einsum("fpij,pj->fpi", self.rot[:, joint], local) + self.trans[:, joint]
 
 
-def support_matrix(model: pin.Model) -> np.ndarray:
-    """(njoints, nv) booleans: velocity index v moves joint j (v on j's path to the root)."""
+def support_matrix(model: pin.Model, coords: CoordinateMap | None = None) -> np.ndarray:
+    """(njoints, nv) booleans: coordinate v moves joint j (v on j's path to the root).
+
+    Without ``coords`` the columns are Pinocchio's velocity indices. With it they are the
+    model's speeds: only right for a structural pattern, never to mask ``jac`` (see
+    :class:`KinematicsBatch`).
+    """
     support = np.zeros((model.njoints, model.nv), dtype=bool)
     for j in range(1, model.njoints):
         for a in model.supports[j]:
@@ -49,34 +75,51 @@ def support_matrix(model: pin.Model) -> np.ndarray:
                 jm = model.joints[a]
                 # a mimic joint (nv = 0) moves its primary coordinate
                 support[j, jm.idx_v : jm.idx_v + jm.nvExtended] = True
-    return support
+    if coords is None or coords.identity:
+        return support
+    return (support.astype(np.intp) @ coords.pin_pattern.astype(np.intp)) > 0
 
 
 def kinematics_batch(
-    model: pin.Model, data: pin.Data, qs: np.ndarray, gravity: bool = False
+    model: pin.Model,
+    data: pin.Data,
+    qs: np.ndarray,
+    gravity: bool = False,
+    coords: CoordinateMap | None = None,
 ) -> KinematicsBatch:
-    """Run Pinocchio once per posture of ``qs`` (F, nq)."""
-    qs = np.atleast_2d(qs)
+    """Run Pinocchio once per posture of ``qs`` (F, nv).
+
+    Without ``coords`` the postures are Pinocchio configurations; with it they are the model's
+    coordinates, and gravity torques are mapped to the model's speeds.
+    """
+    qs = np.array(np.atleast_2d(qs), dtype=float)
     n_frames, nj = len(qs), model.njoints
+    mapped = coords.evaluate(qs) if coords is not None and not coords.identity else None
+    pin_qs = qs if mapped is None else mapped.pin_q
+    nv = qs.shape[1] if mapped is not None else model.nv
     rot = np.empty((n_frames, nj, 3, 3))
     trans = np.empty((n_frames, nj, 3))
     jac = np.empty((n_frames, 6, model.nv))
-    grav = np.empty((n_frames, model.nv)) if gravity else None
+    grav = np.empty((n_frames, nv)) if gravity else None
     zero = np.zeros(model.nv)
     to_coords = coordinate_map(model)
-    for f, q in enumerate(qs):
+    for f, q in enumerate(pin_qs):
+        speed = None if mapped is None else mapped.speed_map[f]
         if gravity:
-            grav[f] = pin.rnea(model, data, q, zero, zero)
+            g = pin.rnea(model, data, q, zero, zero)
+            grav[f] = g if speed is None else g @ speed
         pin.computeJointJacobians(model, data, q)  # also places every joint (oMi)
         if to_coords is None:
             jac[f] = np.reshape(data.J, (6, -1))  # eigenpy returns a 6-vector when nv = 1
-        else:  # mimic joints: one Jacobian column per joint, mapped to coordinates
+        else:  # mimic joints: one Jacobian column per joint, mapped to their carriers
             jac[f] = np.reshape(data.J, (6, -1)) @ to_coords
         for j in range(nj):
             m = data.oMi[j]
             rot[f, j] = m.rotation
             trans[f, j] = m.translation
-    return KinematicsBatch(rot, trans, jac, grav, np.array(qs, dtype=float))
+    if mapped is None:
+        return KinematicsBatch(rot, trans, jac, grav, qs, qs)
+    return KinematicsBatch(rot, trans, jac, grav, qs, mapped.values, mapped.rates, mapped.speed_map)
 
 
 def generalized_forces(

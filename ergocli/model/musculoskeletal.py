@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -47,9 +47,13 @@ class MusculoskeletalModel:
 
     Attributes:
         name: Model name.
-        model: Pinocchio model (nq = nv, one revolute joint per coordinate).
-        coordinates: Coordinate names in q/v order.
+        model: Pinocchio model (one 1-DOF joint per motion; see ergocli.model.skeleton).
+        coordinate_map: From the posture's coordinates q to Pinocchio's configuration.
+        coordinates: The posture's coordinate names, in q order (coordinates that follow
+            another through a coupling are not among them).
         lower, upper, neutral: Coordinate range and neutral value [rad or m], shape (nv,).
+        support: (njoints, nv_pin) booleans: which Pinocchio velocities move each joint (map
+            generalized forces computed with it by ``KinematicsBatch.to_speeds``).
         coordinate_specs: Each coordinate's spec (kind rotational/translational, locked flag).
         locked: Names of the coordinates the model locks (held, not balanced, by default).
         segments: Segment names; ``muscle_of`` gives each one's anatomical muscle.
@@ -66,11 +70,14 @@ class MusculoskeletalModel:
         self.name = spec.name
         skel = build_skeleton(spec, ordered)
         self.model = skel.model
+        self.coordinate_map = skel.coordinate_map
         self.coordinates = skel.coordinates
         self._coord_index = {c: i for i, c in enumerate(self.coordinates)}
-        self.lower = self.model.lowerPositionLimit.copy()
-        self.upper = self.model.upperPositionLimit.copy()
+        self._all_index = {c: i for i, c in enumerate(self.coordinate_map.all_names)}
+        self._all_specs = skel.all_specs
         self.coordinate_specs = skel.coordinate_specs
+        self.lower = np.array([c.range[0] for c in self.coordinate_specs], dtype=float)
+        self.upper = np.array([c.range[1] for c in self.coordinate_specs], dtype=float)
         self.neutral = np.array([c.neutral for c in self.coordinate_specs])
         self.locked = tuple(c.name for c in self.coordinate_specs if c.locked)
         self.frames = {f.name: self.model.getFrameId(f.name) for f in spec.frames}
@@ -91,21 +98,24 @@ class MusculoskeletalModel:
         )
         joints, local, starts, variable = [], [], [], []
         wrap_specs = {w.name: w for w in spec.wrap_objects}
-        support = support_matrix(self.model)
+        support = self.support = support_matrix(self.model)
+        cmap = self.coordinate_map
+        patterns = None if cmap.identity else (cmap.pin_pattern, cmap.all_pattern)
         for i, (_, s) in enumerate(segs):
             if s.wraps or not all(p.is_fixed for p in s.path):
-                variable.append((i, self._variable_path(skel, s, wrap_specs, support)))
+                variable.append((i, self._variable_path(skel, s, wrap_specs, patterns)))
                 continue
             starts.append(len(joints))
             for p in s.path:
                 joints.append(skel.body_joint[p.body])
                 local.append(skel.body_placement[p.body].act(np.asarray(p.position, dtype=float)))
         self.paths = MusclePaths(
-            self.model,
+            support,
             np.array(joints, dtype=np.intp),
             np.array(local, dtype=float).reshape(-1, 3),
             np.array(starts, dtype=np.intp),
             variable,
+            None if patterns is None else patterns[0],
         )
         self._data = self.model.createData()
         # Tendons without a given slack length: fibre at optimal length in the reference posture
@@ -124,8 +134,8 @@ class MusculoskeletalModel:
     # ----------------------------------------------------------------------------- queries
     @property
     def nv(self) -> int:
-        """Number of coordinates (generalized velocities)."""
-        return self.model.nv
+        """Number of the posture's coordinates (and speeds)."""
+        return len(self.coordinates)
 
     @property
     def n_segments(self) -> int:
@@ -137,7 +147,16 @@ class MusculoskeletalModel:
         try:
             return self._coord_index[name]
         except KeyError:
-            raise UnknownNameError("coordinate", name, self.coordinates, key=key) from None
+            pass
+        follows = self.coordinate_map.dependent_of.get(name)
+        if follows is not None:
+            raise ScenarioError(
+                f"coordinate '{name}' follows '{follows}' (a coupling of the model) and cannot "
+                "be set or balanced on its own",
+                key=key,
+                hint=f"set '{follows}' instead",
+            )
+        raise UnknownNameError("coordinate", name, self.coordinates, key=key) from None
 
     def frame_id(self, name: str, key: str | None = None) -> int:
         """Pinocchio frame id of a named frame or body."""
@@ -181,16 +200,24 @@ class MusculoskeletalModel:
         return pin.updateFramePlacement(self.model, data, self.frame_id(name))
 
     # ----------------------------------------------------------------------------- physics
+    def kinematics(
+        self, qs: np.ndarray, gravity: bool = False, data: pin.Data | None = None
+    ) -> KinematicsBatch:
+        """Placements, Jacobians (per coordinate) and, if asked, gravity torques at F postures
+        (F, nv) (or one posture (nv,), as a batch of one)."""
+        data = data if data is not None else self._data
+        return kinematics_batch(self.model, data, qs, gravity, self.coordinate_map)
+
     def muscle_state(self, q: np.ndarray, data: pin.Data | None = None) -> MuscleState:
         """Lengths, moment arms, Fmax(L) and passive forces of every segment at q.
 
         ``q`` may also be a batch (F, nv): every array then gains a leading frame axis.
         """
-        data = data if data is not None else self._data
         q = np.asarray(q, dtype=float)
+        state = self.muscle_state_from(self.kinematics(q, data=data))
         if q.ndim == 2:
-            return self.muscle_state_from(kinematics_batch(self.model, data, q))
-        return self._hill(self.paths.evaluate(self.model, data, q))
+            return state
+        return MuscleState(*(getattr(state, f.name)[0] for f in fields(state)))
 
     def muscle_state_from(self, kin: KinematicsBatch) -> MuscleState:
         """:meth:`muscle_state` for a batch of postures from precomputed kinematics."""
@@ -206,23 +233,21 @@ class MusculoskeletalModel:
 
     def segment_lengths(self, q: np.ndarray) -> np.ndarray:
         """Musculotendon length of each segment at q [m] (kinematics only)."""
-        if not self.paths.has_variable:
-            straight = self.paths.straight
-            return straight.lengths(straight.world_points(self.model, self._data, q))
-        return self.paths.evaluate(self.model, self._data, q).lengths_m
+        return self.paths.geometry(self.kinematics(q), self.nv).lengths_m[0]
 
-    def _variable_path(self, skel, seg, wrap_specs, support) -> VariablePath:
+    def _variable_path(self, skel, seg, wrap_specs, patterns) -> VariablePath:
         """The per-segment route of a segment with conditional or moving points or wraps."""
         points = []
         for p in seg.path:
             placement = skel.body_placement[p.body]
             active = moving = None
             if p.active_when is not None:
-                c = self._coord_index[p.active_when.coordinate]
+                c = self._all_index[p.active_when.coordinate]
                 active = (c, *p.active_when.range)
             if p.moving is not None:
-                c = self._coord_index[p.moving.coordinate]
-                moving = (c, p.moving.functions(), float(self.lower[c]), float(self.upper[c]))
+                c = self._all_index[p.moving.coordinate]
+                lo, hi = self._all_specs[c].range
+                moving = (c, p.moving.functions(), float(lo), float(hi))
             points.append(
                 VariablePoint(
                     skel.body_joint[p.body],
@@ -249,7 +274,7 @@ class MusculoskeletalModel:
                     w.method,
                 )
             )
-        return VariablePath(points, wraps, support)
+        return VariablePath(points, wraps, self.support, patterns)
 
     def summary(self) -> dict[str, object]:
         """Counts that describe the model (for ``ergo models``)."""

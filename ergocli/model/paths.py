@@ -18,9 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
-from ergocli.model.kinematics import KinematicsBatch, kinematics_batch, support_matrix
+from ergocli.model.kinematics import KinematicsBatch
 from ergocli.model.variable_paths import VariablePath
 
 
@@ -44,7 +43,7 @@ class StraightPaths:
     """The fixed topology of straight-bar segments (fixed points only), vectorised.
 
     Args:
-        model: The Pinocchio model.
+        support: (njoints, nv) booleans: which coordinates move each Pinocchio joint.
         point_joint: Joint id carrying each path point, shape (n_pts,).
         point_local: Each point in its joint's frame [m], shape (n_pts, 3).
         segment_start: Index of each segment's first point; segment s owns points
@@ -53,7 +52,7 @@ class StraightPaths:
 
     def __init__(
         self,
-        model: pin.Model,
+        support: np.ndarray,
         point_joint: np.ndarray,
         point_local: np.ndarray,
         segment_start: np.ndarray,
@@ -74,8 +73,8 @@ class StraightPaths:
         counts = ends - self.segment_start - 1
         self.segment_piece_start = np.concatenate(([0], np.cumsum(counts)))[: len(counts)]
         self.segment_piece_start = self.segment_piece_start.astype(np.intp)
-        self.point_support = support_matrix(model)[self.point_joint]  # (n_pts, nv)
-        self._prepare_sparse_products(model.nv)
+        self.point_support = support[self.point_joint]  # (n_pts, nv)
+        self._prepare_sparse_products(support.shape[1])
 
     def _prepare_sparse_products(self, nv: int) -> None:
         """Index the (point, coordinate) pairs that can contribute to R.
@@ -109,13 +108,6 @@ class StraightPaths:
         moved = np.add.reduceat(self.point_support.astype(np.intp), starts, axis=0)
         counts = np.diff(self._segment_bounds())[:, None]
         return ((moved > 0) & (moved < counts)).T
-
-    def world_points(self, model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
-        """World positions of all path points at q [m], shape (n_pts, 3)."""
-        pin.forwardKinematics(model, data, q)
-        rot = np.array([m.rotation for m in data.oMi])[self.point_joint]
-        trans = np.array([m.translation for m in data.oMi])[self.point_joint]
-        return np.einsum("pij,pj->pi", rot, self.point_local) + trans
 
     def lengths(self, points: np.ndarray) -> np.ndarray:
         """Segment lengths [m] from world points, (n_pts, 3) -> (n_seg,) or batched (F, ...)."""
@@ -156,24 +148,28 @@ class MusclePaths:
     """All muscle paths of a model: straight segments vectorised, variable ones one by one.
 
     Args:
-        model: The Pinocchio model.
+        support: (njoints, nv_pin) booleans: which Pinocchio velocities move each joint.
         point_joint: Joint id carrying each point of the straight segments, shape (n_pts,).
         point_local: Each such point in its joint's frame [m], shape (n_pts, 3).
         segment_start: Index of each straight segment's first point (see
             :class:`StraightPaths`).
         variable: (segment index, path) of the segments with conditional or moving points or
             wraps; the straight segments fill the other indices, in order.
+        pin_pattern: (nv_pin, nv) booleans: which speeds move each Pinocchio velocity (see
+            ergocli.model.coordinates), or None when they coincide.
     """
 
     def __init__(
         self,
-        model: pin.Model,
+        support: np.ndarray,
         point_joint: np.ndarray,
         point_local: np.ndarray,
         segment_start: np.ndarray,
         variable: list[tuple[int, VariablePath]] | None = None,
+        pin_pattern: np.ndarray | None = None,
     ) -> None:
-        self.straight = StraightPaths(model, point_joint, point_local, segment_start)
+        self.straight = StraightPaths(support, point_joint, point_local, segment_start)
+        self._pin_pattern = pin_pattern
         self.variable = sorted(variable or [], key=lambda iv: iv[0])
         self.n_segments = self.straight.n_segments + len(self.variable)
         taken = {i for i, _ in self.variable}
@@ -182,7 +178,7 @@ class MusclePaths:
         self._straight_index = np.array(
             [i for i in range(self.n_segments) if i not in taken], dtype=np.intp
         )
-        self._nv = model.nv
+        self._nv = support.shape[1] if pin_pattern is None else pin_pattern.shape[1]
 
     @property
     def has_variable(self) -> bool:
@@ -197,22 +193,16 @@ class MusclePaths:
         moves one of its moving points on its body. The sparse QP uses this fixed pattern so its
         non-zero count never changes between frames.
         """
+        straight = self.straight.structural_mask()
+        if self._pin_pattern is not None:  # Pinocchio velocities -> speeds
+            straight = (self._pin_pattern.T.astype(np.intp) @ straight.astype(np.intp)) > 0
         if not self.variable:
-            return self.straight.structural_mask()
+            return straight
         mask = np.zeros((self._nv, self.n_segments), dtype=bool)
-        mask[:, self._straight_index] = self.straight.structural_mask()
+        mask[:, self._straight_index] = straight
         for i, path in self.variable:
             mask[:, i] = path.structural_mask()
         return mask
-
-    def evaluate(self, model: pin.Model, data: pin.Data, q: np.ndarray) -> PathGeometry:
-        """Lengths and moment arms at one configuration q."""
-        g = self.evaluate_batch(model, data, q[None, :])
-        return PathGeometry(g.lengths_m[0], g.moment_arms_m[0])
-
-    def evaluate_batch(self, model: pin.Model, data: pin.Data, qs: np.ndarray) -> PathGeometry:
-        """Lengths (F, n_seg) and moment arms (F, nv, n_seg) for F configurations at once."""
-        return self.geometry(kinematics_batch(model, data, qs), model.nv)
 
     def geometry(self, kin: KinematicsBatch, nv: int) -> PathGeometry:
         """Lengths and moment arms from precomputed kinematics (F frames).
@@ -220,10 +210,12 @@ class MusclePaths:
         The straight segments are one numpy pass over all frames; each variable segment is
         evaluated frame by frame and written into the same arrays.
         """
-        straight = self.straight.geometry(kin, nv)
+        straight = self.straight.geometry(kin, kin.jac.shape[2])
+        if kin.speed_map is not None:
+            straight = PathGeometry(straight.lengths_m, kin.to_speeds(straight.moment_arms_m))
         if not self.variable:
             return straight
-        if kin.q is None:
+        if kin.coords is None:
             raise ValueError("variable muscle paths need the postures in the kinematics batch")
         n_frames = len(kin.jac)
         lengths = np.empty((n_frames, self.n_segments))
@@ -231,7 +223,9 @@ class MusclePaths:
         lengths[:, self._straight_index] = straight.lengths_m
         arms[:, :, self._straight_index] = straight.moment_arms_m
         for f in range(n_frames):
-            rot, trans, jac, q = kin.rot[f], kin.trans[f], kin.jac[f], kin.q[f]
+            rot, trans, jac, q = kin.rot[f], kin.trans[f], kin.jac[f], kin.coords[f]
+            rates = None if kin.rates is None else kin.rates[f]
+            speed = None if kin.speed_map is None else kin.speed_map[f]
             for i, path in self.variable:
-                lengths[f, i], arms[f, :, i] = path.evaluate(rot, trans, jac, q)
+                lengths[f, i], arms[f, :, i] = path.evaluate(rot, trans, jac, q, rates, speed)
         return PathGeometry(lengths, arms)

@@ -4,7 +4,9 @@ Every coordinate becomes one 1-DOF Pinocchio joint (revolute or prismatic; multi
 are chains of them through massless intermediate frames), so nq = nv and each coordinate has
 one index in q and v. A coordinate that drives several motions of a custom joint, or one with a
 slope other than ±1, is a massless carrier joint whose motions are Pinocchio mimic joints.
-Fixed bodies are merged into their parent joint.
+A motion driven by a non-linear function (a spline) is a hidden joint of its own, set to the
+function's value at each posture (see ergocli.model.coordinates). Fixed bodies are merged into
+their parent joint.
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ergocli.errors import ModelError
-from ergocli.model.spec import GROUND, BodySpec, CoordinateSpec, ModelSpec
+from ergocli.model.coordinates import AngularJoint, CoordinateMap
+from ergocli.model.functions import Function
+from ergocli.model.spec import GROUND, BodySpec, CoordinateSpec, ModelSpec, coupling_order
 
 
 def euler_xyz(rx: float, ry: float, rz: float) -> np.ndarray:
@@ -59,11 +62,13 @@ class Skeleton:
             on the ground that the motions mimic, so nq = nv = number of coordinates).
         body_joint: body name -> Pinocchio joint id carrying it (0 for ground).
         body_placement: body name -> placement of the body frame in that joint's frame.
-        coordinates: coordinate names in q/v order.
+        coordinates: the posture's coordinate names, in q order (dependent ones excluded).
         coordinate_specs: their specs, in the same order.
+        all_specs: every coordinate's spec, in the order of ``coordinate_map.all_names``.
+        coordinate_map: From the posture's coordinates to Pinocchio's configuration.
         extended_map: (nvExtended, nv) matrix mapping the columns of Pinocchio's joint
-            Jacobians (``data.J``, one per joint including mimic joints) to coordinates; None
-            when the model has no mimic joint (then the two coincide).
+            Jacobians (``data.J``, one per joint including mimic joints) to Pinocchio's
+            velocity; None when the model has no mimic joint (then the two coincide).
     """
 
     model: pin.Model
@@ -71,13 +76,16 @@ class Skeleton:
     body_placement: dict[str, pin.SE3]
     coordinates: tuple[str, ...]
     coordinate_specs: tuple[CoordinateSpec, ...]
+    all_specs: tuple[CoordinateSpec, ...]
+    coordinate_map: CoordinateMap
     extended_map: np.ndarray | None
 
 
 @dataclass(frozen=True)
 class _Motion:
     """One elementary motion of a joint: rotation ('R') or translation ('P') along ``axis`` by
-    ``slope · coordinate + offset`` (a fixed offset when ``coordinate`` is None)."""
+    ``slope · coordinate + offset`` (a fixed offset when ``coordinate`` is None), or by
+    ``function(coordinate)`` when that is not linear."""
 
     kind: str
     axis: np.ndarray
@@ -85,6 +93,7 @@ class _Motion:
     slope: float
     offset: float
     label: str
+    function: Function | None = None
 
 
 def _fixed_motion(kind: str, axis: np.ndarray, value: float) -> pin.SE3:
@@ -110,19 +119,15 @@ def _motions(body: BodySpec) -> list[_Motion]:
     for ax in axes:
         k = joint.transform.index(ax)
         label = f"transform[{k}] ({ax.type} about {list(ax.axis)})"
+        kind = "R" if ax.type == "rotation" else "P"
         if not ax.function.is_linear():
-            raise ModelError(
-                f"body '{body.name}': {label} is driven by a non-linear {ax.function.type} "
-                f"function of '{ax.coordinate}'",
-                key=f"bodies.{body.name}.joint.transform[{k}]",
-                hint="only constant and linear joint functions are supported",
+            out.append(
+                _Motion(kind, np.asarray(ax.axis), ax.coordinate, 0.0, 0.0, label, ax.function)
             )
+            continue
         slope, offset = ax.function.linear_coefficients()
         coord = ax.coordinate if slope != 0.0 else None
-        out.append(
-            _Motion("R" if ax.type == "rotation" else "P", np.asarray(ax.axis), coord, slope,
-                    offset, label)
-        )  # fmt: skip
+        out.append(_Motion(kind, np.asarray(ax.axis), coord, slope, offset, label))
     return out
 
 
@@ -136,6 +141,8 @@ def build_skeleton(spec: ModelSpec, ordered: list[BodySpec]) -> Skeleton:
     coord_spec = {c.name: c for b in spec.bodies for c in b.joint.coordinates}
     carrier: dict[str, int] = {}  # coordinate -> its massless carrier joint
     mimics: list[tuple[int, str, float, float]] = []  # (joint, coordinate, slope, offset)
+    hidden: dict[str, tuple[str, Function]] = {}  # joint name -> (coordinate, function)
+    angular: list[tuple[list[str], np.ndarray]] = []  # (rotation coordinates, their axes)
 
     def add_joint(parent: int, kind: str, axis, placement: pin.SE3, name: str, limits) -> int:
         jm = (
@@ -156,7 +163,7 @@ def build_skeleton(spec: ModelSpec, ordered: list[BodySpec]) -> Skeleton:
         motions = _motions(body)
         uses: dict[str, list[_Motion]] = {}
         for mo in motions:
-            if mo.coordinate is not None:
+            if mo.coordinate is not None and mo.function is None:
                 uses.setdefault(mo.coordinate, []).append(mo)
         for name, its in uses.items():  # carriers first: a mimic must follow its primary
             if len(its) > 1 or abs(its[0].slope) != 1.0:
@@ -169,7 +176,12 @@ def build_skeleton(spec: ModelSpec, ordered: list[BodySpec]) -> Skeleton:
             if mo.coordinate is None:
                 placement = placement * _fixed_motion(mo.kind, mo.axis, mo.offset)
                 continue
-            if mo.coordinate in carrier:
+            if mo.function is not None:  # non-linear: a hidden joint set per posture
+                name = f"{body.name}/{k}:{mo.coordinate}"
+                joint_id = add_joint(joint_id, mo.kind, mo.axis, placement, name,
+                                     (-np.inf, np.inf))  # fmt: skip
+                hidden[name] = (mo.coordinate, mo.function)
+            elif mo.coordinate in carrier:
                 name = f"{body.name}/{k}:{mo.coordinate}"
                 joint_id = add_joint(joint_id, mo.kind, mo.axis, placement, name,
                                      (-np.inf, np.inf))  # fmt: skip
@@ -181,6 +193,11 @@ def build_skeleton(spec: ModelSpec, ordered: list[BodySpec]) -> Skeleton:
                 joint_id = add_joint(joint_id, mo.kind, mo.axis * mo.slope, placement, c.name,
                                      c.range)  # fmt: skip
             placement = pin.SE3.Identity()
+        if body.joint.speeds == "angular-velocity":
+            rotations = [mo for mo in motions if mo.kind == "R" and mo.coordinate is not None]
+            angular.append(
+                ([mo.coordinate for mo in rotations], np.array([mo.axis for mo in rotations]))
+            )
         if joint_id == parent_joint:  # a joint without any motion is a weld
             placement = placement * to_body
             body_joint[body.name] = parent_joint
@@ -200,15 +217,57 @@ def build_skeleton(spec: ModelSpec, ordered: list[BodySpec]) -> Skeleton:
         model.addFrame(pin.Frame(f.name, jid, placement, pin.FrameType.OP_FRAME))
     for jid, name, slope, offset in mimics:
         model = pin.transformJointIntoMimic(model, carrier[name], jid, slope, offset)
-    coordinates = tuple(model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0)
-    extended = coordinate_map(model)
+    cmap = _coordinate_map(spec, model, hidden, angular)
     return Skeleton(
         model,
         body_joint,
         body_placement,
-        coordinates,
-        tuple(coord_spec[c] for c in coordinates),
-        extended,
+        cmap.names,
+        tuple(coord_spec[c] for c in cmap.names),
+        tuple(coord_spec[c] for c in cmap.all_names),
+        cmap,
+        coordinate_map(model),
+    )
+
+
+def _coordinate_map(
+    spec: ModelSpec,
+    model: pin.Model,
+    hidden: dict[str, tuple[str, Function]],
+    angular: list[tuple[list[str], np.ndarray]],
+) -> CoordinateMap:
+    """The posture's coordinates (Pinocchio's joint order first, then coordinates that only
+    drive hidden joints, in file order) and how Pinocchio's configuration follows them."""
+    dependent = {c.dependent for c in spec.couplings}
+    direct_names: list[tuple[int, str]] = []
+    derived: list[tuple[int, str, Function]] = []
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nq == 0:
+            continue  # a mimic joint: it follows its carrier
+        name = model.names[j]
+        if name in hidden:
+            derived.append((jm.idx_q, *hidden[name]))
+        else:
+            direct_names.append((jm.idx_q, name))
+    spec_order = [c.name for b in spec.bodies for c in b.joint.coordinates]
+    all_names = [n for _, n in direct_names] + [n for n in spec_order if n not in
+                                                 {m for _, m in direct_names}]  # fmt: skip
+    index = {n: i for i, n in enumerate(all_names)}
+    independent = [i for i, n in enumerate(all_names) if n not in dependent]
+    couplings = [
+        (index[spec.couplings[i].dependent], index[spec.couplings[i].independent],
+         spec.couplings[i].function)
+        for i in coupling_order(spec)
+    ]  # fmt: skip
+    return CoordinateMap(
+        tuple(all_names),
+        independent,
+        couplings,
+        [(k, index[n]) for k, n in direct_names],
+        [(k, index[c], fn) for k, c, fn in derived],
+        model.nq,
+        [AngularJoint(tuple(index[c] for c in names), axes) for names, axes in angular],
     )
 
 

@@ -152,9 +152,12 @@ class JointSpec(Strict):
     )
     coordinates: list[CoordinateSpec] = []
     transform: list[TransformAxisSpec] = []
+    speeds: Literal["angle-rates", "angular-velocity"] = "angle-rates"
 
     @model_validator(mode="after")
     def _count(self):
+        if self.speeds == "angular-velocity":
+            self._check_angular_velocity()
         if self.type == "custom":
             names = {c.name for c in self.coordinates}
             for k, ax in enumerate(self.transform):
@@ -182,6 +185,30 @@ class JointSpec(Strict):
             if c.kind != kind:
                 raise ValueError(f"coordinate '{c.name}' of a {self.type} joint must be {kind}")
         return self
+
+    def _check_angular_velocity(self) -> None:
+        if self.type == "custom":
+            rotations = [a for a in self.transform if a.type == "rotation"]
+            ok = len(rotations) == 3 and len({a.coordinate for a in rotations}) == 3
+            ok = ok and all(
+                a.coordinate is not None
+                and a.function.is_linear()
+                and a.function.linear_coefficients() == (1.0, 0.0)
+                for a in rotations
+            )
+            if not ok:
+                raise ValueError(
+                    "speeds: angular-velocity needs exactly three rotations, each driven by "
+                    "its own coordinate with slope 1 and no offset"
+                )
+        elif self.type not in ("ball", "spherical"):
+            raise ValueError("speeds: angular-velocity applies to ball and custom joints only")
+
+    def rotation_coordinates(self) -> list[str]:
+        """The coordinates of the three rotations, in chain order (``angular-velocity``)."""
+        if self.type == "custom":
+            return [a.coordinate for a in self.transform if a.type == "rotation"]
+        return [c.name for c in self.coordinates]
 
     def axes(self) -> list[tuple[float, float, float]]:
         """The rotation axis of each coordinate, in the joint frame."""
@@ -359,6 +386,26 @@ class SpecificTension(Strict):
     source: str = Field(min_length=1)
 
 
+class CouplingSpec(Strict):
+    """A coordinate that follows another: ``dependent = function(independent)`` (OpenSim's
+    CoordinateCouplerConstraint, e.g. a shoulder rhythm). The dependent coordinate is not a
+    degree of freedom of the posture: scenarios set the independent one, and its moment arms and
+    torques include the dependent motion (the chain rule, as OpenSim's moment-arm solver and its
+    constrained static optimisation do)."""
+
+    name: str = Field(min_length=1)
+    dependent: str = Field(min_length=1)
+    independent: str = Field(min_length=1)
+    function: Function
+    source: str | None = None
+
+    @model_validator(mode="after")
+    def _distinct(self):
+        if self.dependent == self.independent:
+            raise ValueError("a coordinate cannot follow itself")
+        return self
+
+
 class ModelSpec(Strict):
     """A whole model file."""
 
@@ -372,6 +419,7 @@ class ModelSpec(Strict):
     frames: list[FrameSpec] = []
     wrap_objects: list[WrapObjectSpec] = []
     muscles: list[MuscleSpec] = []
+    couplings: list[CouplingSpec] = []
     sources: list[str] = []
 
 
@@ -470,10 +518,77 @@ def check_references(spec: ModelSpec) -> list[BodySpec]:
                         key=f"muscles[{i}].segments[{j}].path[{k + 1}]",
                         hint="remove the duplicate point or move it",
                     )
+    _check_couplings(spec, coords)
     for name in spec.reference_posture:
         if name not in coords:
             raise UnknownNameError("coordinate", name, coords, key=f"reference_posture.{name}")
     return ordered
+
+
+def coupling_order(spec: ModelSpec) -> list[int]:
+    """Indices of ``spec.couplings`` ordered so that each one's independent coordinate is known
+    before it is used (an independent coordinate may itself follow another)."""
+    dependents = {c.dependent: i for i, c in enumerate(spec.couplings)}
+    order: list[int] = []
+    state: dict[int, int] = {}  # 1: being visited, 2: done
+
+    def visit(i: int, trail: list[str]) -> None:
+        if state.get(i) == 2:
+            return
+        c = spec.couplings[i]
+        if state.get(i) == 1:
+            loop = " -> ".join([*trail, c.dependent])
+            raise ModelError(
+                f"coordinate couplings form a loop: {loop}",
+                key=f"couplings[{i}]",
+                hint="every chain of couplings must end at an independent coordinate",
+            )
+        state[i] = 1
+        if c.independent in dependents:
+            visit(dependents[c.independent], [*trail, c.dependent])
+        state[i] = 2
+        order.append(i)
+
+    for i in range(len(spec.couplings)):
+        visit(i, [])
+    return order
+
+
+def _check_couplings(spec: ModelSpec, coords: list[str]) -> None:
+    seen: dict[str, int] = {}
+    for i, c in enumerate(spec.couplings):
+        for part in ("dependent", "independent"):
+            name = getattr(c, part)
+            if name not in coords:
+                raise UnknownNameError("coordinate", name, coords, key=f"couplings[{i}].{part}")
+        if c.dependent in seen:
+            raise ModelError(
+                f"coordinate '{c.dependent}' follows two couplings "
+                f"({spec.couplings[seen[c.dependent]].name!r} and {c.name!r})",
+                key=f"couplings[{i}].dependent",
+                hint="a coordinate can depend on one other coordinate only",
+            )
+        seen[c.dependent] = i
+    coupling_order(spec)
+    for name in spec.reference_posture:
+        if name in seen:
+            raise ModelError(
+                f"reference_posture sets '{name}', which follows "
+                f"'{spec.couplings[seen[name]].independent}' (coupling "
+                f"{spec.couplings[seen[name]].name!r})",
+                key=f"reference_posture.{name}",
+                hint="set the independent coordinate instead",
+            )
+    for b in spec.bodies:
+        if b.joint.speeds == "angular-velocity":
+            for name in b.joint.rotation_coordinates():
+                if name in seen:
+                    raise ModelError(
+                        f"coordinate '{name}' of an angular-velocity joint cannot follow a "
+                        "coupling",
+                        key=f"couplings[{seen[name]}].dependent",
+                        hint="couple a coordinate of another joint, or use speeds: angle-rates",
+                    )
 
 
 def _unique(kind: str, names: list[str], key: str) -> None:

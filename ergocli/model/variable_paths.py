@@ -34,6 +34,9 @@ MULTI_WRAP_CONVERGED_M = 5e-4  # ...until its length changes by less than this [
 class VariablePoint:
     """One path point of a variable segment.
 
+    Coordinate indices are into all the model's coordinates (``CoordinateMap.all_names``),
+    dependent ones included.
+
     Attributes:
         joint: Pinocchio joint carrying the point's body.
         local: The point in the joint frame [m] (a moving point: before its offsets).
@@ -99,16 +102,23 @@ class VariablePath:
     Args:
         points: Its path points, origin to insertion.
         wraps: Its wrap surfaces, in the order they are applied.
-        support: (njoints, nv) booleans: which coordinates move each joint.
+        support: (njoints, nv_pin) booleans: which Pinocchio velocities move each joint.
+        patterns: (pin_pattern, all_pattern) of the model's CoordinateMap: which speeds move
+            each Pinocchio velocity, (nv_pin, nv), and each model coordinate, (n_all, nv);
+            None when Pinocchio's velocities are the speeds.
     """
 
     def __init__(
-        self, points: list[VariablePoint], wraps: list[PathWrap], support: np.ndarray
+        self,
+        points: list[VariablePoint],
+        wraps: list[PathWrap],
+        support: np.ndarray,
+        patterns: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         self.points = list(points)
         self.wraps = list(wraps)
         self._support = support
-        self._nv = support.shape[1]
+        self._patterns = patterns
         self._mask = self._structural_mask()
 
     def _structural_mask(self) -> np.ndarray:
@@ -116,9 +126,16 @@ class VariablePath:
         moved = self._support[joints].sum(axis=0)
         # a coordinate moving every body involved moves the whole path rigidly
         mask = (moved > 0) & (moved < len(joints))
+        if self._patterns is not None:
+            pin_pattern, all_pattern = self._patterns
+            mask = (pin_pattern.T.astype(np.intp) @ mask.astype(np.intp)) > 0
         for p in self.points:
-            if p.moving is not None:
-                mask[p.moving[0]] = True  # the point moves on its body with its coordinate
+            if p.moving is not None:  # the point moves on its body with its coordinate
+                c = p.moving[0]
+                if self._patterns is None:
+                    mask[c] = True
+                else:
+                    mask |= self._patterns[1][c]
         return mask
 
     def structural_mask(self) -> np.ndarray:
@@ -127,19 +144,27 @@ class VariablePath:
 
     # ------------------------------------------------------------------------ evaluation
     def evaluate(
-        self, rot: np.ndarray, trans: np.ndarray, jac: np.ndarray, q: np.ndarray
+        self,
+        rot: np.ndarray,
+        trans: np.ndarray,
+        jac: np.ndarray,
+        q: np.ndarray,
+        rates: np.ndarray | None = None,
+        speed: np.ndarray | None = None,
     ) -> tuple[float, np.ndarray]:
         """Length [m] and moment-arm column (nv,) [m or -] at one posture.
 
         Args:
             rot: Joint rotations in world, (njoints, 3, 3).
             trans: Joint origins in world [m], (njoints, 3).
-            jac: World joint Jacobians mapped to coordinates, (6, nv).
-            q: The posture.
+            jac: World joint Jacobians, one column per Pinocchio velocity, (6, nv_pin).
+            q: Every model coordinate's value at the posture.
+            rates: d(q)/d(speeds), (n_all, nv), or None for the identity.
+            speed: d(Pinocchio q)/d(speeds), (nv_pin, nv), or None for the identity.
         """
         path = self._current_path(rot, trans, q)
         self._apply_wraps(path, rot, trans)
-        return _length(path), self._moment_arms(path, jac)
+        return _length(path), self._moment_arms(path, jac, rates, speed)
 
     def current_path(self, rot, trans, q) -> list[tuple[np.ndarray, int, int]]:
         """The effective points at one posture: (world position, path point index or -1,
@@ -238,7 +263,13 @@ class VariablePath:
             path.insert(best_at + 2, _Entry(r2, w.joint, wrap=k, obj=w.name, arc=arc))
         return status
 
-    def _moment_arms(self, path: list[_Entry], jac: np.ndarray) -> np.ndarray:
+    def _moment_arms(
+        self,
+        path: list[_Entry],
+        jac: np.ndarray,
+        rates: np.ndarray | None,
+        speed: np.ndarray | None,
+    ) -> np.ndarray:
         n = len(path)
         pos = np.array([e.pos for e in path])
         force = np.zeros((n, 3))
@@ -254,9 +285,15 @@ class VariablePath:
         wrench = np.concatenate((force, cross(pos, force)), axis=1)
         joints = [e.joint for e in path]
         column = ((wrench @ jac) * self._support[joints]).sum(axis=0)
+        if speed is not None:
+            column = column @ speed
         for j, e in enumerate(path):
             if e.dpos is not None:
-                column[e.coord] += float(force[j] @ e.dpos)
+                work = float(force[j] @ e.dpos)  # per unit rate of the point's coordinate
+                if rates is None:
+                    column[e.coord] += work
+                else:
+                    column += work * rates[e.coord]
         return np.where(self._mask, column, 0.0)
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ergocli.osim.document import Node
 from ergocli.osim.frames import FrameIndex
+from ergocli.osim.functions import find_function, function_doc
 from ergocli.osim.joints import SUPPORTED_JOINTS, joint_doc
 from ergocli.osim.muscles import MUSCLE_TYPES, muscle_doc
 from ergocli.osim.paths import PathConverter
@@ -119,14 +120,18 @@ def convert(model: Node) -> OsimImport:
                 hint=f"remove it or set <appliesForce>false</appliesForce>; muscles supported: "
                 f"{', '.join(MUSCLE_TYPES)}",
             )
+    couplings = []
     for c in model.objects("ConstraintSet"):
         if not c.flag("isEnforced", True):
             notes.append(f"{c.label()}: not enforced, skipped")
-            continue
-        raise c.error(
-            f"constraint type {c.tag} is not supported (it changes the kinematics)",
-            hint="remove it or set <isEnforced>false</isEnforced>",
-        )
+        elif c.tag == "CoordinateCouplerConstraint":
+            couplings.append(_coupling(c))
+        else:
+            raise c.error(
+                f"constraint type {c.tag} is not supported (it changes the kinematics)",
+                hint="remove it or set <isEnforced>false</isEnforced>; supported: "
+                "CoordinateCouplerConstraint",
+            )
     for part in model.children():
         if part.tag in _READ_PARTS:
             continue
@@ -149,7 +154,37 @@ def convert(model: Node) -> OsimImport:
     wraps = paths.wrap_object_docs()
     if wraps:
         doc["wrap_objects"] = wraps
+    if couplings:
+        doc["couplings"] = couplings
     return OsimImport(doc, notes, model.file)
+
+
+def _coupling(c: Node) -> dict:
+    """A CoordinateCouplerConstraint: dependent = scale_factor · f(independent)."""
+    independent = (c.text("independent_coordinate_names") or "").split()
+    dependent = (c.text("dependent_coordinate_name") or "").strip()
+    if len(independent) != 1:
+        raise c.error(
+            f"a coupling needs exactly one independent coordinate, {len(independent)} given",
+            hint="couplings of several coordinates are not supported",
+        )
+    if not dependent:
+        raise c.error("<dependent_coordinate_name> is empty")
+    what = f"coupling '{c.name}'"
+    fn_node = find_function(c, "coupled_coordinates_function")
+    if fn_node is None:
+        raise c.error(f"{what}: <coupled_coordinates_function> holds no function")
+    fn = function_doc(fn_node, what)
+    scale = c.number("scale_factor", 1.0)
+    if scale != 1.0:
+        fn = {"type": "multiplier", "scale": scale, "function": fn}
+    return {
+        "name": c.name,
+        "dependent": dependent,
+        "independent": independent[0],
+        "function": fn,
+        "source": f"OpenSim CoordinateCouplerConstraint '{c.name}'",
+    }
 
 
 def _check_version(model: Node) -> None:

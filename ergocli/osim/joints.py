@@ -4,7 +4,10 @@ A joint becomes the ``joint`` of its child body: Weld -> fixed, Pin -> revolute 
 Slider -> prismatic along x, Universal -> x then y, Gimbal and Ball -> x, y, z body-fixed
 rotations, Planar -> rotation about z and translations along x, y, Free -> rotations about x,
 y, z and translations along x, y, z, CustomJoint -> ``custom`` with its six transform axes
-(rotations body-fixed, translations in the parent frame; see ergocli.model.spec).
+(rotations body-fixed, translations in the parent frame; see ergocli.model.spec). An axis driven
+by a spline or polynomial of its coordinate is exact too: the skeleton evaluates it per posture.
+Ball and Free joints are marked ``speeds: angular-velocity``, so their moment arms and torques
+are per angular-velocity component, as OpenSim reports them.
 """
 
 from __future__ import annotations
@@ -27,8 +30,8 @@ _FIXED_FORM = {
                   ("translation", X), ("translation", Y), ("translation", Z)],
 }  # fmt: skip
 SUPPORTED_JOINTS = ("WeldJoint", "CustomJoint", *_FIXED_FORM)
-# Simbody's Ball and Free mobilizers use angular velocity as generalized speed, so OpenSim's
-# moment arms and torques for them are per rad/s of angular velocity, ours per Euler-angle rate
+# Simbody's Ball and Free mobilizers use the angular velocity in the parent frame as generalized
+# speed (checked with OpenSim 4.6: unit speed u_k turns the child about the parent's axis k)
 ANGULAR_VELOCITY_JOINTS = ("BallJoint", "FreeJoint")
 # OpenSim 4.6 Coordinate's default range when a file gives none (read from the OpenSim API)
 DEFAULT_RANGE = (-10.0, 10.0)
@@ -86,11 +89,6 @@ def joint_doc(joint: Node, notes: list[str]) -> dict:
     form = _FIXED_FORM[tag]
     if len(coords) != len(form):
         raise joint.error(f"a {tag} has {len(form)} coordinate(s), {len(coords)} given")
-    if tag in ANGULAR_VELOCITY_JOINTS:
-        notes.append(
-            f"{joint.label()}: coordinates read as X-Y-Z body-fixed angles; ergocli's moment "
-            "arms and torques are per angle rate, OpenSim's per angular-velocity component"
-        )
     docs = [
         coordinate_doc(c, "translational" if motion == "translation" else "rotational", notes)
         for c, (motion, _) in zip(coords, form, strict=True)
@@ -104,13 +102,18 @@ def joint_doc(joint: Node, notes: list[str]) -> dict:
             "type": "universal",
             "coordinates": [{**docs[0], "axis": X}, {**docs[1], "axis": Y}],
         }
-    if tag in ("GimbalJoint", "BallJoint"):
+    if tag == "GimbalJoint":
         return {"type": "ball", "coordinates": docs}
+    if tag == "BallJoint":
+        return {"type": "ball", "coordinates": docs, "speeds": "angular-velocity"}
     transform = [
         {"type": motion, "axis": axis, "coordinate": d["name"]}
         for d, (motion, axis) in zip(docs, form, strict=True)
     ]
-    return {"type": "custom", "coordinates": docs, "transform": transform}
+    doc = {"type": "custom", "coordinates": docs, "transform": transform}
+    if tag == "FreeJoint":
+        doc["speeds"] = "angular-velocity"
+    return doc
 
 
 _AXIS_TAGS = ("rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3")
@@ -151,12 +154,6 @@ def _custom_joint(joint: Node, coords: list[Node], notes: list[str]) -> dict:
                 hint=f"the joint defines: {', '.join(sorted(names)) or 'no coordinate'}",
             )
         fn = function_doc(fn_node, what) if fn_node is not None else {"type": "linear"}
-        if fn["type"] not in ("linear", "constant") and not _is_linear(fn):
-            raise ax.error(
-                f"{what} is driven by a {fn_node.tag} of '{name}'; only linear functions "
-                "give an exact joint (a spline-driven transform is not supported yet)",
-                hint="replace the function by a LinearFunction or a Constant",
-            )
         transform.append({"type": motion, "axis": axis, "coordinate": name, "function": fn})
         drives.setdefault(name, set()).add(motion)
     docs = []
@@ -169,13 +166,3 @@ def _custom_joint(joint: Node, coords: list[Node], notes: list[str]) -> dict:
     if not transform:
         return {"type": "fixed"}
     return {"type": "custom", "coordinates": docs, "transform": transform}
-
-
-def _is_linear(fn: dict) -> bool:
-    if fn["type"] == "polynomial":
-        return all(c == 0.0 for c in fn["coefficients"][:-2])
-    if fn["type"] == "spline":
-        return len(fn["x"]) == 2
-    if fn["type"] == "multiplier":
-        return _is_linear(fn["function"]) or fn["function"]["type"] in ("linear", "constant")
-    return False

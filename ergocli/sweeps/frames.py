@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ergocli.model.kinematics import kinematics_batch
 from ergocli.scenario.loader import Scenario
 from ergocli.solver.piqp_backend import PiqpSolver
 from ergocli.solver.problem import frame_data
@@ -107,9 +106,7 @@ def solve_block(scenario: Scenario, frames: FrameSet) -> FrameArrays:
     free = scenario.free
     n_frames = len(frames)
     same_posture = bool(np.all(frames.qs == frames.qs[0]))
-    kin = kinematics_batch(
-        model.model, model.data, frames.qs[:1] if same_posture else frames.qs, gravity=True
-    )
+    kin = model.kinematics(frames.qs[:1] if same_posture else frames.qs, gravity=True)
     states = model.muscle_state_from(kin)
     scales = frames.scales
     if same_posture:  # one posture: torques are linear in the load scales

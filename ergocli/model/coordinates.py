@@ -1,0 +1,187 @@
+"""From the posture's coordinates to Pinocchio's configuration, and back for generalized forces.
+
+Most models map one to one: each coordinate is one 1-DOF Pinocchio joint, and Pinocchio's
+Jacobian columns and torques are per coordinate. Three things break that, and this module
+handles them with one exact rule (the chain rule):
+
+* a joint axis driven by a non-linear function of a coordinate (OpenSim's spline-driven
+  CustomJoint axes, e.g. the knee's rolling translation): the axis is a hidden Pinocchio joint
+  set to f(coordinate) at each posture;
+* a coordinate that follows another (``couplings``, OpenSim's CoordinateCouplerConstraint): it
+  has its Pinocchio joints but is not a coordinate of the posture;
+* a joint whose speeds are the angular velocity (``speeds: angular-velocity``, OpenSim's
+  BallJoint and FreeJoint): the posture's coordinates are still its three angles, but moment
+  arms and torques are per component of the angular velocity.
+
+With u the posture's speeds (coordinate rates, or angular velocity where asked), the rates of
+every Pinocchio coordinate are qdot_pin = S(q) u. A force doing work through Pinocchio's
+coordinates as tau_pin does tau = S(q)^T tau_pin through u: moment arms, gravity and load
+torques are all mapped this way, so the static balance is exact in u. Where u is the coordinate
+rate (no angular-velocity joint) a moment arm equals -dL/dq, the total derivative.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ergocli.model.functions import Function
+
+
+@dataclass(frozen=True)
+class FrameCoordinates:
+    """The coordinate map evaluated at F postures.
+
+    Attributes:
+        values: Every model coordinate (dependent ones included), (F, n_all) [rad or m].
+        pin_q: Pinocchio configurations, (F, nq).
+        rates: d(values)/du, (F, n_all, n), or None when it is the identity.
+        speed_map: S = d(pin_q)/du, (F, nv, n), or None when it is the identity.
+    """
+
+    values: np.ndarray
+    pin_q: np.ndarray
+    rates: np.ndarray | None
+    speed_map: np.ndarray | None
+
+
+@dataclass(frozen=True)
+class AngularJoint:
+    """A joint whose three rotations are measured by the angular velocity.
+
+    Attributes:
+        coordinates: Indices (into all coordinates) of its rotations, in chain order.
+        axes: Their unit axes, each in the frame rotated by the previous ones, (3, 3).
+    """
+
+    coordinates: tuple[int, int, int]
+    axes: np.ndarray
+
+
+class CoordinateMap:
+    """The map from the posture's coordinates to Pinocchio's configuration.
+
+    Args:
+        all_names: Every coordinate of the model, dependent ones included.
+        independent: Indices into ``all_names`` of the posture's coordinates, in q order.
+        couplings: (dependent, independent, function) as indices into ``all_names``, ordered so
+            every independent value is known before it is used.
+        pin_direct: (Pinocchio q index, coordinate index) of joints moved by a coordinate itself.
+        pin_derived: (Pinocchio q index, coordinate index, function) of hidden joints.
+        nq: Pinocchio's nq (= nv: every joint here has one DOF).
+        angular: Joints measured by their angular velocity.
+    """
+
+    def __init__(
+        self,
+        all_names: tuple[str, ...],
+        independent: list[int],
+        couplings: list[tuple[int, int, Function]],
+        pin_direct: list[tuple[int, int]],
+        pin_derived: list[tuple[int, int, Function]],
+        nq: int,
+        angular: list[AngularJoint],
+    ) -> None:
+        self.all_names = tuple(all_names)
+        self.independent = np.array(independent, dtype=np.intp)
+        self.names = tuple(self.all_names[i] for i in independent)
+        self.couplings = list(couplings)
+        self.dependent_of = {self.all_names[d]: self.all_names[s] for d, s, _ in couplings}
+        self.pin_direct = list(pin_direct)
+        self.pin_derived = list(pin_derived)
+        self.nq = nq
+        self.angular = list(angular)
+        self._direct_pin = np.array([k for k, _ in pin_direct], dtype=np.intp)
+        self._direct_all = np.array([c for _, c in pin_direct], dtype=np.intp)
+        n, n_all = len(independent), len(all_names)
+        self.identity = (
+            not couplings
+            and not pin_derived
+            and not angular
+            and n == n_all == nq
+            and list(independent) == list(range(n))
+            and sorted(pin_direct) == [(k, k) for k in range(nq)]
+        )
+        self.all_pattern = self._all_pattern(n, n_all)
+        pattern = np.zeros((nq, n), dtype=bool)
+        for k, c in pin_direct:
+            pattern[k] |= self.all_pattern[c]
+        for k, c, _ in pin_derived:
+            pattern[k] |= self.all_pattern[c]
+        self.pin_pattern = pattern
+
+    @property
+    def n(self) -> int:
+        """Number of posture coordinates (speeds u)."""
+        return len(self.independent)
+
+    def _all_pattern(self, n: int, n_all: int) -> np.ndarray:
+        """(n_all, n) booleans: which speeds can move each coordinate."""
+        pattern = np.zeros((n_all, n), dtype=bool)
+        pattern[self.independent, np.arange(n)] = True
+        column = {int(c): i for i, c in enumerate(self.independent)}
+        for joint in self.angular:
+            cols = [column[c] for c in joint.coordinates]
+            for c in joint.coordinates:
+                pattern[c, cols] = True
+        for d, s, _ in self.couplings:
+            pattern[d] = pattern[s]
+        return pattern
+
+    def evaluate(self, qs: np.ndarray) -> FrameCoordinates:
+        """All coordinates, Pinocchio configurations and rate maps at F postures (F, n)."""
+        qs = np.atleast_2d(np.asarray(qs, dtype=float))
+        if self.identity:
+            return FrameCoordinates(qs, qs, None, None)
+        n_frames = len(qs)
+        values = np.zeros((n_frames, len(self.all_names)))
+        values[:, self.independent] = qs
+        rates = np.zeros((n_frames, len(self.all_names), self.n))
+        rates[:, self.independent, np.arange(self.n)] = 1.0
+        column = {int(c): i for i, c in enumerate(self.independent)}
+        for joint in self.angular:
+            cols = [column[c] for c in joint.coordinates]
+            for f in range(n_frames):
+                rates[f][np.ix_(joint.coordinates, cols)] = angle_rates_per_angular_velocity(
+                    joint.axes, values[f, list(joint.coordinates)]
+                )
+        for d, s, fn in self.couplings:
+            for f in range(n_frames):
+                v, slope = fn.value_slope(float(values[f, s]))
+                values[f, d] = v
+                rates[f, d] = slope * rates[f, s]
+        pin_q = np.zeros((n_frames, self.nq))
+        speed = np.zeros((n_frames, self.nq, self.n))
+        pin_q[:, self._direct_pin] = values[:, self._direct_all]
+        speed[:, self._direct_pin] = rates[:, self._direct_all]
+        for k, c, fn in self.pin_derived:
+            for f in range(n_frames):
+                v, slope = fn.value_slope(float(values[f, c]))
+                pin_q[f, k] = v
+                speed[f, k] = slope * rates[f, c]
+        return FrameCoordinates(values, pin_q, rates, speed)
+
+
+def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation matrix of ``angle`` [rad] about the unit ``axis`` (Rodrigues)."""
+    x, y, z = axis
+    c, s = np.cos(angle), np.sin(angle)
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+def angular_velocity_per_angle_rates(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """E(q) with w = E(q) qdot: the angular velocity (parent-frame components) of three
+    successive body-fixed rotations about ``axes`` by ``angles`` per unit rate of each angle."""
+    out = np.empty((3, 3))
+    rot = np.eye(3)
+    for k in range(3):
+        out[:, k] = rot @ axes[k]
+        rot = rot @ rotation_about(axes[k], angles[k])
+    return out
+
+
+def angle_rates_per_angular_velocity(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """N(q) = E(q)^-1 with qdot = N(q) w (singular at gimbal lock, as for OpenSim's angles)."""
+    return np.linalg.inv(angular_velocity_per_angle_rates(axes, angles))
