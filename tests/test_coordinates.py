@@ -212,3 +212,36 @@ def test_a_posture_sweep_runs_through_the_coupled_knee(tmp_path):
     assert arrays.optimal.all() and all(r.status == "optimal" for r in single)
     for f, r in enumerate(single):
         np.testing.assert_allclose(arrays.activations[f], r.activations, atol=1e-7)
+
+
+def test_a_massless_leaf_body_beside_a_carrier_keeps_its_moment_arms():
+    """A coordinate with slope 0.5 needs a massless carrier joint on the ground; a massless leaf
+    body on its own ground joint looks alike but carries a muscle: its moment arm is -dL/dq,
+    not dropped with the carrier's column (a regression)."""
+    joint_a = {"type": "custom", "coordinates": [{"name": "a"}], "transform": [
+        {"type": "rotation", "axis": [0, 0, 1], "coordinate": "a",
+         "function": {"type": "linear", "slope": 0.5}}]}  # fmt: skip
+    doc = {
+        "name": "leaf",
+        "bodies": [
+            {"name": "b1", "parent": "ground", "mass": 1.0, "joint": joint_a},
+            {
+                "name": "lever",
+                "parent": "ground",
+                "placement": {"position": [0.3, 0.1, 0]},
+                "joint": {"type": "revolute", "coordinates": [{"name": "lev", "axis": [0, 0, 1]}]},
+            },
+        ],  # fmt: skip
+        "muscles": [
+            _segment("m1", "ground", [0.1, 0.2, 0.05], "lever", [0.05, -0.3, 0.1]),
+            _segment("m2", "ground", [0.1, 0.2, 0.05], "b1", [0.05, -0.3, 0.1]),
+        ],
+    }
+    model = model_from_dict(doc, source="leaf.yaml")
+    q = np.array([0.3, 0.2])
+    arms = model.muscle_state(q).moment_arms_m
+    for i in range(2):
+        dq = np.eye(2)[i] * FD_STEP
+        fd = -(model.segment_lengths(q + dq) - model.segment_lengths(q - dq)) / (2 * FD_STEP)
+        np.testing.assert_allclose(arms[i], fd, atol=1e-8)
+    assert abs(arms[model.coordinate_index("lev"), 0]) > 0.05  # [m]

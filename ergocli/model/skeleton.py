@@ -293,12 +293,18 @@ def coordinate_map(model: pin.Model) -> np.ndarray | None:
     children = np.zeros(model.njoints, dtype=int)
     for k in range(1, model.njoints):
         children[model.parents[k]] += 1
+    mimicked = {
+        model.joints[j].idx_v
+        for j in range(1, model.njoints)
+        if model.joints[j].shortname() == "JointModelMimic"
+    }
     for j in range(1, model.njoints):
         jm = model.joints[j]
         if jm.shortname() == "JointModelMimic":
             out[jm.idx_vExtended, jm.idx_v] = 1.0  # Pinocchio scales the column already
             continue
-        if children[j] == 0 and model.parents[j] == 0 and model.inertias[j].mass == 0.0:
+        carrier = children[j] == 0 and model.parents[j] == 0 and model.inertias[j].mass == 0.0
+        if carrier and jm.idx_v in mimicked:
             continue  # a carrier (massless leaf on the ground) moves nothing: its mimics do
         for k in range(jm.nv):
             out[jm.idx_vExtended + k, jm.idx_v + k] = 1.0
