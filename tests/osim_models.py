@@ -630,3 +630,64 @@ def assert_same_geometry(a, b, postures) -> None:
         sa, sb = a.muscle_state(q), b.muscle_state(q)
         np.testing.assert_array_equal(sa.lengths_m, sb.lengths_m)
         np.testing.assert_array_equal(sa.moment_arms_m, sb.moment_arms_m)
+
+
+def torus_model(quadrant: str = "all", seed: int = 0, n: int = 8) -> str:
+    """A bar turning about z past tori (WrapTorus, test geometry): a pulley ring on the ground
+    (in the xz plane) with a tendon from the ground through its hole to the bar; a ring on the
+    bar (its quadrant turns with it) with a path between two ground points; n rings on the
+    ground of random size (fixed seed), every other one nearly square to the paths (they run
+    through its hole) and the rest at random orientations (paths past or through them), the
+    first with a via point in the wrap's range; the pulley tendon again with a second wrap
+    object, a sphere it never reaches, so OpenSim treats the torus as on any path with several
+    wraps (it iterates the contact points towards tangency); and a ring square to z at the
+    origin with a path along its axis and one that starts on it (OpenSim's ring search starts
+    there and cannot move)."""
+    rng = np.random.default_rng(seed)
+    P, W = path_point, path_wrap
+    square = (1.5707963267948966, 0.0, 0.0)  # the torus's xy plane onto the xz plane
+    ground_wraps = [
+        wrap_object("WrapTorus", "pulley", (0.0, 0.0, 0.0), square, quadrant,
+                    inner_radius=0.008, outer_radius=0.03),
+        wrap_object("WrapSphere", "aside", (0.0, 0.0, 0.3), (0, 0, 0), "all", radius=0.01),
+        wrap_object("WrapTorus", "centred", (0.0, 0.0, 0.0), (0, 0, 0), quadrant,
+                    inner_radius=0.008, outer_radius=0.03),
+    ]  # fmt: skip
+    tendon = [P("o", "/ground", (0.005, 0.15, 0.01)), P("i", "/bodyset/bar", (0.0, -0.2, 0.0))]
+    forces = [
+        muscle("Thelen2003Muscle", "tendon", tendon, wraps=W("w", "pulley")),
+        muscle("Thelen2003Muscle", "tendon_two_wraps", tendon,
+               wraps=W("w1", "pulley") + W("w2", "aside")),
+        muscle("Thelen2003Muscle", "across", [P("o", "/ground", (0.012, 0.2, 0.004)),
+                                              P("i", "/ground", (-0.006, -0.2, -0.01))],
+               wraps=W("w", "turning")),
+        muscle("Thelen2003Muscle", "on_axis", [P("o", "/ground", (0.0, 0.0, 0.15)),
+                                               P("i", "/bodyset/bar", (0.0, 0.0, -0.2))],
+               wraps=W("w", "centred")),
+        muscle("Thelen2003Muscle", "from_axis", [P("o", "/ground", (0.0, 0.0, 0.15)),
+                                                 P("i", "/bodyset/bar", (0.06, -0.01, -0.2))],
+               wraps=W("w", "centred")),
+    ]  # fmt: skip
+    for k in range(n):
+        inner = rng.uniform(0.004, 0.015)
+        outer = inner + rng.uniform(0.01, 0.04)
+        if k % 2 == 0:
+            rotation = np.add(square, rng.uniform(-0.5, 0.5, 3))
+            origin = rng.uniform(-0.8, 0.8, 3) * (outer, 0.0, outer) + (0.0, 0.15, 0.0)
+        else:
+            rotation = rng.uniform(-np.pi, np.pi, 3)
+            origin = rng.uniform(-0.1, 0.1, 3) + (0.0, 0.12, 0.0)
+        ground_wraps.append(wrap_object("WrapTorus", f"t{k}", rng.uniform(-0.01, 0.01, 3),
+                                        rotation, quadrant, inner_radius=inner,
+                                        outer_radius=outer))  # fmt: skip
+        points = [P("o", "/ground", origin)]
+        if k == 0:
+            points.append(P("v", "/ground", rng.uniform(-0.01, 0.01, 3) + (0.0, 0.05, 0.0)))
+        points.append(P("i", "/bodyset/bar", rng.uniform(-0.04, 0.04, 3) + (0.0, -0.15, 0.0)))
+        forces.append(muscle("Thelen2003Muscle", f"m{k}", points, wraps=W("w", f"t{k}")))
+    on_bar = wrap_object("WrapTorus", "turning", (0.0, 0.0, 0.0), (1.3, 0.2, 0.0), quadrant,
+                         inner_radius=0.006, outer_radius=0.025)  # fmt: skip
+    bodies = [body("bar", 1.0, (0.0, -0.1, 0.0), I3, on_bar)]
+    joints = [joint("PinJoint", "turn", "/ground", "/bodyset/bar",
+                    coords=[coordinate("angle", 0.0, (-3.2, 3.2))])]  # fmt: skip
+    return document("tori", bodies, joints, forces, ground_wraps="".join(ground_wraps))

@@ -202,11 +202,11 @@ BAD_OSIM = {
         .replace("</WrapSphere>", "</WrapSphereObst>"),
         ["WrapSphereObst 'shoulder_sph'", "line", "not supported"],
     ),
-    "torus_not_supported": (
+    "obstacle_wrap_not_supported": (
         om.wrapped_arm_model().replace('<WrapSphere name="shoulder_sph">',
-                                       '<WrapTorus name="shoulder_sph">')
-        .replace("</WrapSphere>", "</WrapTorus>"),
-        ["WrapTorus 'shoulder_sph'", "line", "not supported", "WrapEllipsoid"],
+                                       '<WrapSphereObst name="shoulder_sph">')
+        .replace("</WrapSphere>", "</WrapSphereObst>"),
+        ["WrapSphereObst 'shoulder_sph'", "line", "not supported", "WrapTorus"],
     ),
     "conditional_point_undefined_coordinate": (
         om.path_points_model().replace(

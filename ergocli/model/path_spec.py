@@ -7,10 +7,10 @@ A path point is fixed on its body (``body`` + ``position``), and may also be
 * moving on its body: ``position`` plus x, y, z offsets that are functions of one coordinate
   (``moving``: OpenSim's MovingPathPoint; a component without a function does not move).
 
-Wrap surfaces (``wrap_objects`` of the model: cylinder, sphere, ellipsoid) are fixed on a body
-at a ``position`` and XYZ body-fixed ``rotation``; a segment lists the ones its path wraps over,
-in order (``wraps``: OpenSim's PathWrapSet), each optionally limited to a ``range`` of its path
-points. Values are SI once parsed.
+Wrap surfaces (``wrap_objects`` of the model: cylinder, sphere, ellipsoid, torus) are fixed on
+a body at a ``position`` and XYZ body-fixed ``rotation``; a segment lists the ones its path wraps
+over, in order (``wraps``: OpenSim's PathWrapSet), each optionally limited to a ``range`` of its
+path points. Values are SI once parsed.
 """
 
 from __future__ import annotations
@@ -170,8 +170,34 @@ class EllipsoidWrapSpec(_WrapBase):
         return v
 
 
+class TorusWrapSpec(_WrapBase):
+    """A torus (a ring) in the xy plane of its frame, centred on the origin [m], as OpenSim's
+    WrapTorus: its tube of radius ``inner_radius`` runs round the circle of radius
+    ``outer_radius`` (the hole's radius is ``outer_radius - inner_radius``). Paths pass through
+    the hole and wrap on the inner side of the ring, over the cylinder tangent to the tube where
+    OpenSim places it (see :mod:`ergocli.model.wrapping.torus`)."""
+
+    type: Literal["torus"]
+    inner_radius: Length
+    outer_radius: Length
+
+    @field_validator("inner_radius", "outer_radius")
+    @classmethod
+    def _pos(cls, v: float, info):
+        return _positive(info.field_name, v)
+
+    @model_validator(mode="after")
+    def _ring(self):
+        if not self.outer_radius > self.inner_radius:
+            raise ValueError(
+                f"outer_radius ({self.outer_radius:g} m) must be larger than inner_radius "
+                f"({self.inner_radius:g} m): outer is the ring's radius, inner the tube's"
+            )
+        return self
+
+
 WrapObjectSpec = Annotated[
-    CylinderWrapSpec | SphereWrapSpec | EllipsoidWrapSpec,
+    CylinderWrapSpec | SphereWrapSpec | EllipsoidWrapSpec | TorusWrapSpec,
     Field(discriminator="type"),
 ]
 

@@ -3,8 +3,8 @@
 PathPoint, ConditionalPathPoint (-> ``active_when``) and MovingPathPoint (-> ``moving``, its
 Constant components folded into ``position``) become path points; the PathWrapSet becomes the
 segment's ``wraps`` (same order, ``range`` and ``method``). The wrap objects a path uses
-(WrapCylinder, WrapSphere, WrapEllipsoid on a body or the ground) are converted once, placed in
-their body's frame. WrapTorus and the *Obst wrap objects are errors when a path uses them.
+(WrapCylinder, WrapSphere, WrapEllipsoid, WrapTorus on a body or the ground) are converted once,
+placed in their body's frame. The *Obst wrap objects are errors when a path uses them.
 """
 
 from __future__ import annotations
@@ -19,12 +19,14 @@ from ergocli.osim.functions import find_function, function_doc
 from ergocli.osim.joints import coordinate_nodes
 
 POINT_TYPES = ("PathPoint", "ConditionalPathPoint", "MovingPathPoint")
-WRAP_TYPES = {"WrapCylinder": "cylinder", "WrapSphere": "sphere", "WrapEllipsoid": "ellipsoid"}
+WRAP_TYPES = {"WrapCylinder": "cylinder", "WrapSphere": "sphere", "WrapEllipsoid": "ellipsoid",
+              "WrapTorus": "torus"}  # fmt: skip
 # OpenSim 4.6 defaults of properties a file leaves out (read from the OpenSim API)
 WRAP_DEFAULTS = {
     "WrapCylinder": {"radius": 1.0, "length": 1.0},
     "WrapSphere": {"radius": 0.05},
     "WrapEllipsoid": {"dimensions": (0.05, 0.05, 0.05)},
+    "WrapTorus": {"inner_radius": 0.01, "outer_radius": 0.05},
 }
 _QUADRANTS = {"all": "all", "unassigned": "all", "x": "+x", "+x": "+x", "-x": "-x", "y": "+y",
               "+y": "+y", "-y": "-y", "z": "+z", "+z": "+z", "-z": "-z"}  # fmt: skip
@@ -202,6 +204,12 @@ class PathConverter:
                 doc[key] = node.number(key, default)
         if node.tag == "WrapCylinder":
             doc["tangency"] = "opensim"  # OpenSim's own contact points, for the same numbers
+        if node.tag == "WrapTorus" and not 0 < doc["inner_radius"] < doc["outer_radius"]:
+            raise node.error(
+                f"inner_radius {doc['inner_radius']:g} and outer_radius {doc['outer_radius']:g} "
+                "do not make a ring",
+                hint="0 < inner_radius (the tube's radius) < outer_radius (the ring's radius)",
+            )
         self._wraps[name] = doc
         return doc
 

@@ -1,4 +1,4 @@
-"""Wrap surfaces (cylinder, sphere, ellipsoid) and building them from a model spec."""
+"""Wrap surfaces (cylinder, sphere, ellipsoid, torus) and building them from a model spec."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ from ergocli.model.wrapping.cylinder import WrapCylinder
 from ergocli.model.wrapping.ellipsoid import WrapEllipsoid
 from ergocli.model.wrapping.sphere import WrapSphere
 from ergocli.model.wrapping.surface import WrapHit, WrapStatus, WrapSurface
+from ergocli.model.wrapping.torus import WrapTorus
 
 
 def surface_from_spec(spec) -> WrapSurface:
@@ -16,6 +17,8 @@ def surface_from_spec(spec) -> WrapSurface:
         return WrapSphere(spec.radius, spec.quadrant)
     if spec.type == "ellipsoid":
         return WrapEllipsoid(spec.dimensions, spec.quadrant)
+    if spec.type == "torus":
+        return WrapTorus(spec.inner_radius, spec.outer_radius, spec.quadrant)
     raise ValueError(f"unknown wrap surface type {spec.type!r}")  # the schema admits no other
 
 
@@ -26,5 +29,6 @@ __all__ = [
     "WrapSphere",
     "WrapStatus",
     "WrapSurface",
+    "WrapTorus",
     "surface_from_spec",
 ]
