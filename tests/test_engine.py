@@ -109,3 +109,17 @@ def test_atomic_path_keeps_old_file_on_error(tmp_path):
         raise RuntimeError("interrupted")
     assert target.read_text() == "old\n"
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]
+
+
+def test_atomic_files_get_the_umask_mode_not_mkstemp_private(tmp_path):
+    import os
+    import stat
+
+    from ergocli.reporting.io import write_text
+
+    old = os.umask(0o022)
+    try:
+        path = write_text(tmp_path / "table.csv", "a,b\n")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644

@@ -27,17 +27,27 @@ _ALL = FUNCTION_TAGS + UNSUPPORTED_FUNCTION_TAGS
 
 
 def find_function(owner: Node, wrapper: str | None = "function") -> Node | None:
-    """The function element of ``owner``: inside ``<wrapper>`` (OpenSim 4.x writes
-    ``<function><LinearFunction .../></function>``) or a direct child (older 4.0 files)."""
+    """The function element of ``owner``'s property ``wrapper``.
+
+    OpenSim 4.x writes an object property either inside an element of the property's name
+    (``<function><LinearFunction .../></function>``) or as the object itself carrying the
+    property's name (``<SimmSpline name="active_force_length_curve">``). A muscle holds several
+    such curves, so the name decides; only an unnamed function (older 4.0 files) that is the
+    owner's one function child is taken without it.
+    """
     if wrapper is not None:
         w = owner.child(wrapper)
         if w is not None:
             for c in w.children():
                 return c
             return None
-    for c in owner.children():
-        if c.tag in _ALL:
+    functions = [c for c in owner.children() if c.tag in _ALL]
+    for c in functions:
+        if wrapper is not None and c.name == wrapper:
             return c
+    unnamed = [c for c in functions if not c.name]
+    if len(unnamed) == 1 and len(functions) == 1:
+        return unnamed[0]
     return None
 
 

@@ -141,11 +141,16 @@ def _custom_joint(joint: Node, coords: list[Node], notes: list[str]) -> dict:
             raise ax.error(f"{what}: functions of several coordinates are not supported")
         if not used:
             fn = function_doc(fn_node, what) if fn_node is not None else None
-            if fn is None or (fn["type"] == "constant" and fn["value"] == 0.0):
+            value = _constant_value(fn) if fn is not None else 0.0
+            if value is None:
+                raise ax.error(
+                    f"{what}: a function without a coordinate must be Constant (or a "
+                    "MultiplierFunction of one, as OpenSim's scaling writes)"
+                )
+            if value == 0.0:
                 continue  # an unused axis
-            if fn["type"] != "constant":
-                raise ax.error(f"{what}: a function without a coordinate must be Constant")
-            transform.append({"type": motion, "axis": axis, "function": fn})
+            transform.append({"type": motion, "axis": axis,
+                              "function": {"type": "constant", "value": value}})  # fmt: skip
             continue
         name = used[0]
         if name not in names:
@@ -166,3 +171,16 @@ def _custom_joint(joint: Node, coords: list[Node], notes: list[str]) -> dict:
     if not transform:
         return {"type": "fixed"}
     return {"type": "custom", "coordinates": docs, "transform": transform}
+
+
+def _constant_value(fn: dict) -> float | None:
+    """The value of a constant function document (OpenSim's Model::scale wraps a joint's fixed
+    offsets as MultiplierFunction(Constant)), or None if it is not constant."""
+    if fn["type"] == "constant":
+        return fn["value"]
+    if fn["type"] == "polynomial" and len(fn["coefficients"]) == 1:
+        return fn["coefficients"][0]
+    if fn["type"] == "multiplier":
+        inner = _constant_value(fn["function"])
+        return None if inner is None else fn["scale"] * inner
+    return None
