@@ -46,7 +46,13 @@ def _lines(ax, x, result: SweepResult, segments: list[str]) -> None:
     ax.set_ylabel("activation [%]")
     ax.grid(alpha=0.3)
     if segments:
-        ax.legend(title="segment (by first recruitment)", fontsize=8, loc="upper left")
+        _legend(ax, title="segment (by first recruitment)")
+
+
+def _legend(ax, **kwargs) -> None:
+    """The legend beside the axes, never over the curves (saved with bbox_inches="tight")."""
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+              **kwargs)  # fmt: skip
 
 
 def activation_vs_load(result: SweepResult, summary: dict, segments: list[str]):
@@ -68,7 +74,7 @@ def activation_vs_load(result: SweepResult, summary: dict, segments: list[str]):
                     ha="right", va="center", color="tab:red", fontsize=8)  # fmt: skip
     ax.set_xlabel(f"load {result.load.name} [{result.load.unit}]")
     ax.set_title(f"{result.scenario.name}: activation vs load ({result.scenario.objective})")
-    ax.legend(fontsize=8, loc="upper left")
+    _legend(ax)
     return fig
 
 
