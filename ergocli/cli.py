@@ -271,14 +271,14 @@ def sweep_posture(
     from ergocli.errors import InputError
     from ergocli.scenario import load_scenario
     from ergocli.sweeps.jobs import JointRange, posture_job
-    from ergocli.units import parse_quantity
+    from ergocli.units import parse_coordinate
 
     if not 1 <= len(joint) <= 2 or not len(joint) == len(start) == len(stop) == len(steps):
         raise InputError(
             "give one or two --joint, each with its own --from, --to and --steps", key="--joint"
         )
     ranges = [
-        JointRange(j, parse_quantity(a, "angle"), parse_quantity(b, "angle"), n)
+        JointRange(j, parse_coordinate(a), parse_coordinate(b), n)
         for j, a, b, n in zip(joint, start, stop, steps, strict=True)
     ]
     sc = load_scenario(scenario)

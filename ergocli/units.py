@@ -135,3 +135,18 @@ def _example(dimension: str) -> str:
         return "write a plain number"
     listed = ", ".join(units)
     return f"write e.g. '1.5 {units[0]}' ({listed}); a bare number is in {_SI_NAME[dimension]}"
+
+
+def parse_coordinate(value: object) -> float:
+    """A coordinate value of either kind: an angle [rad] or a length [m] (a bare number is SI).
+
+    Raises:
+        UnitError: neither an angle nor a length (the angle's message is kept).
+    """
+    try:
+        return parse_quantity(value, "angle")
+    except UnitError as angle_error:
+        try:
+            return parse_quantity(value, "length")
+        except UnitError:
+            raise angle_error from None

@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
@@ -342,3 +343,31 @@ def test_strength_limit_is_where_the_qp_stops_holding(angle, c, objective):
     above = solve_scenario(unit, q=q, load_scales=[limit * (1 + 1e-4) + 1e-6])
     assert below.status == "optimal" and above.status == "infeasible"
     assert above.reserve_torque_Nm[0] > 0
+
+
+def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
+    """A slider's sweep takes lengths and writes metres (not degrees of metres)."""
+    from ergocli.sweeps.jobs import JointRange, posture_job
+
+    doc = {
+        "name": "slider",
+        "gravity": [0.0, -9.80665, 0.0],
+        "bodies": [{"name": "block", "parent": "ground", "mass": 1.0, "joint": {
+            "type": "prismatic", "coordinates": [
+                {"name": "slide", "kind": "translational", "axis": [0, 1, 0],
+                 "range": ["-10 cm", "10 cm"]}]}}],
+        "muscles": [{"name": "lift", "segments": [{"name": "lift", "fmax": 100.0,
+                     "optimal_fiber_length": 0.2, "path": [
+                         {"body": "ground", "position": [0, 0.5, 0]},
+                         {"body": "block", "position": [0, 0, 0]}]}]}],
+    }  # fmt: skip
+    model_file = tmp_path / "slider.yaml"
+    model_file.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    sc = scenario_from_dict({"model": str(model_file), "passive": False}, source="s.yaml")
+    out = posture_job(sc, [JointRange("slide", -0.05, 0.05, 5)], tmp_path / "out", options=None)
+    text = (tmp_path / "out" / "activations.csv").read_text()
+    assert text.startswith("slide_m,")
+    np.testing.assert_allclose(out.result.columns["slide_m"], np.linspace(-0.05, 0.05, 5))
+    # the weight (9.8 N) hangs on a vertical muscle of 100 N: about 10 % activation
+    assert out.result.frames.optimal.all()
+    assert 0.05 < out.result.frames.activations.max() < 0.15

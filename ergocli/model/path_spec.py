@@ -22,18 +22,15 @@ from pydantic import BeforeValidator, Field, field_validator, model_validator
 from ergocli.errors import ErgoError
 from ergocli.model.functions import Function
 from ergocli.schema import Length, Position, Rotation, Strict
-from ergocli.units import parse_quantity
+from ergocli.units import parse_coordinate
 
 
 def _coordinate_value(value: Any) -> float:
     """An angle or a length (a coordinate value of either kind) to SI."""
     try:
-        return parse_quantity(value, "angle")
-    except ErgoError as angle_error:
-        try:
-            return parse_quantity(value, "length")
-        except ErgoError:
-            raise ValueError(angle_error.one_line()) from angle_error
+        return parse_coordinate(value)
+    except ErgoError as e:
+        raise ValueError(e.one_line()) from e
 
 
 CoordinateValue = Annotated[float, BeforeValidator(_coordinate_value)]

@@ -88,7 +88,7 @@ def activation_vs_angle(result: SweepResult, segments: list[str]):
     held = result.frames.optimal
     for k in np.flatnonzero(~held):
         ax.axvspan(x[max(k - 1, 0)], x[min(k + 1, len(x) - 1)], color="tab:red", alpha=0.08, lw=0)
-    ax.set_xlabel(f"{joint.name} [deg]")
+    ax.set_xlabel(f"{joint.name} [{joint.unit}]")
     ax.set_title(f"{result.scenario.name}: activation vs {joint.name}")
     return fig
 
@@ -104,10 +104,10 @@ def heat_map(result: SweepResult, values: np.ndarray, label: str):
     # a few near-singular postures (load on a joint axis) must not wash out the colour scale
     vmax = float(np.percentile(finite, 95)) if finite.size else None
     mesh = ax.pcolormesh(
-        np.degrees(j1.values), np.degrees(j0.values), shown, shading="nearest", vmax=vmax
+        j1.display(j1.values), j0.display(j0.values), shown, shading="nearest", vmax=vmax
     )
     fig.colorbar(mesh, ax=ax, label=label, extend="max" if vmax is not None else "neither")
-    ax.set_xlabel(f"{j1.name} [deg]")
-    ax.set_ylabel(f"{j0.name} [deg]")
+    ax.set_xlabel(f"{j1.name} [{j1.unit}]")
+    ax.set_ylabel(f"{j0.name} [{j0.unit}]")
     ax.set_title(f"{result.scenario.name}: {label}")
     return fig

@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
+from ergocli.model.path_spec import CoordinateValue
 from ergocli.schema import Angle, Force3, Fraction, Mass, Strict, Torque3
 
 OBJECTIVES = ("pam", "activation-squared")
@@ -36,8 +37,8 @@ class JointRangeSpec(Strict):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
     name: str = Field(min_length=1)
-    start: Angle = Field(alias="from")
-    stop: Angle = Field(alias="to")
+    start: CoordinateValue = Field(alias="from")  # an angle, or a length for a slider
+    stop: CoordinateValue = Field(alias="to")
     steps: int = Field(ge=1, le=100_000)
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,16 +112,26 @@ def load_value(axis: LoadAxis, value: float | str, key: str) -> float:
 
 @dataclass(frozen=True)
 class JointAxis:
-    """Values of one coordinate swept in a posture sweep [rad]."""
+    """Values of one coordinate swept in a posture sweep [rad, or m for a translational one]."""
 
     name: str
     index: int
     values: np.ndarray
+    translational: bool = False
+
+    @property
+    def unit(self) -> str:
+        """Display unit: deg, or m for a translational coordinate."""
+        return "m" if self.translational else "deg"
 
     @property
     def column(self) -> str:
-        """CSV column name (degrees)."""
-        return f"{self.name}_deg"
+        """CSV column name (values in :attr:`unit`)."""
+        return f"{self.name}_{self.unit}"
+
+    def display(self, values: np.ndarray) -> np.ndarray:
+        """Values [rad or m] in the display unit."""
+        return np.asarray(values) if self.translational else np.degrees(values)
 
 
 def joint_axis(scenario: Scenario, name: str, start: float, stop: float, steps: int) -> JointAxis:
@@ -130,14 +139,16 @@ def joint_axis(scenario: Scenario, name: str, start: float, stop: float, steps: 
     model = scenario.model
     i = model.coordinate_index(name, key="--joint")
     lo, hi = model.lower[i], model.upper[i]
+    spec = model.coordinate_specs[i]
     for label, v in (("--from", start), ("--to", stop)):
         if not lo - 1e-12 <= v <= hi + 1e-12:
             raise ScenarioError(
-                f"{math.degrees(v):.4g} deg is outside the range of '{name}'",
+                f"{spec.format_value(v)} is outside the range of '{name}'",
                 key=label,
-                hint=f"use a value in [{math.degrees(lo):.4g}, {math.degrees(hi):.4g}] deg",
+                hint=f"use a value in [{spec.format_value(lo)}, {spec.format_value(hi)}]",
             )
-    return JointAxis(name, i, np.linspace(start, stop, steps))
+    translational = spec.kind == "translational"
+    return JointAxis(name, i, np.linspace(start, stop, steps), translational)
 
 
 def check_steps(start: float, stop: float, steps: int) -> None:

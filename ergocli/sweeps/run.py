@@ -125,7 +125,7 @@ def posture_sweep(
         options.scheduler,
         options.progress,
     )
-    columns = {j.column: np.degrees(qs[:, j.index]) for j in joints}
+    columns = {j.column: j.display(qs[:, j.index]) for j in joints}
     strength_grid = None
     if axis is not None:
         strength_grid = np.array(
