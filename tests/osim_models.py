@@ -691,3 +691,36 @@ def torus_model(quadrant: str = "all", seed: int = 0, n: int = 8) -> str:
     joints = [joint("PinJoint", "turn", "/ground", "/bodyset/bar",
                     coords=[coordinate("angle", 0.0, (-3.2, 3.2))])]  # fmt: skip
     return document("tori", bodies, joints, forces, ground_wraps="".join(ground_wraps))
+
+
+def multiwrap_arm_model() -> str:
+    """The planar arm with paths over two wrap surfaces each (test geometry): a long-head-like
+    path from the ground down the back of the upper arm to the forearm over an ellipsoid on the
+    upper arm ("head") and a thin cylinder on the ground ("rim") near its origin, both over its
+    whole length; and a path from the ground to the forearm over a sphere on the ground at the
+    shoulder and one on the upper arm at the elbow."""
+    head = wrap_object("WrapEllipsoid", "head", (0.004, -0.01, 0.002), (0.1, -0.2, 0.3), "all",
+                       dimensions=(0.024, 0.03, 0.026))  # fmt: skip
+    rim = wrap_object("WrapCylinder", "rim", (-0.022, 0.012, 0.0), (0.2, 0.1, 0.0), "all",
+                      radius=0.006, length=0.05)  # fmt: skip
+    shoulder = wrap_object("WrapSphere", "shoulder", (0.0, 0.0, 0.0), (0, 0, 0), "all",
+                           radius=0.035)  # fmt: skip
+    elbow = wrap_object("WrapSphere", "elbow", (-0.003, -0.285, 0.003), (0, 0, 0), "all",
+                        radius=0.025)  # fmt: skip
+    bodies, joints = _arm_bodies(upper_wraps=head + elbow)
+    joints.append(_wrist_weld())
+    P, W = path_point, path_wrap
+    long_head = [P("o", "/ground", (-0.035, 0.03, 0.012)),
+                 P("a", "/bodyset/upper", (-0.026, -0.11, 0.004)),
+                 P("b", "/bodyset/upper", (-0.03, -0.22, 0.006)),
+                 P("i", "/bodyset/fore", (-0.02, 0.02, 0.002))]  # fmt: skip
+    spheres = [
+        P("o", "/ground", (0.037, 0.021, 0.002)),
+        P("i", "/bodyset/fore", (-0.024, 0.02, -0.01)),
+    ]
+    forces = [
+        muscle("Thelen2003Muscle", "long_head", long_head, wraps=W("w1", "head") + W("w2", "rim")),
+        muscle("Thelen2003Muscle", "two_spheres", spheres,
+               wraps=W("w1", "shoulder") + W("w2", "elbow")),
+    ]  # fmt: skip
+    return document("multiwrap_arm", bodies, joints, forces, ground_wraps=rim + shoulder)

@@ -274,7 +274,7 @@ class MusculoskeletalModel:
                     w.method,
                 )
             )
-        return VariablePath(points, wraps, self.support, patterns)
+        return VariablePath(points, wraps, self.support, patterns, seg.multi_wrap == "opensim")
 
     def summary(self) -> dict[str, object]:
         """Counts that describe the model (for ``ergo models``)."""

@@ -337,11 +337,17 @@ class SegmentSpec(Strict):
     ``fmax`` [N] and ``pcsa`` [m²] is given; with ``pcsa``,
     Fmax = specific_tension · pcsa. Without ``tendon_slack_length`` the tendon is sized so the
     fibre is at its optimal length in the model's ``reference_posture`` (paper §2.1).
+
+    ``multi_wrap`` says how a path over two or more wraps is measured: ``exact`` (default) the
+    wrapped path itself; ``opensim`` as OpenSim 4.6 measures it, at each contact point's first
+    position in a posture (a stale cache, reproduced so that imported models give OpenSim's
+    numbers: that length is not the path's geometric length, nor its moment arm -dL/dq).
     """
 
     name: str = Field(min_length=1)
     path: list[PathPointSpec] = Field(min_length=2)
     wraps: list[PathWrapSpec] = []
+    multi_wrap: Literal["exact", "opensim"] = "exact"
     fmax: Force | None = None
     pcsa: Area | None = None
     optimal_fiber_length: Length

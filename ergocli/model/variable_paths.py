@@ -7,6 +7,19 @@ two contact points into the straight piece it wraps (the piece in its range with
 length change, or the one that crosses the surface). The length is the sum of the straight
 pieces plus the arcs on the surfaces.
 
+With two or more wraps OpenSim 4.6 makes up to MULTI_WRAP_ITERATIONS passes: each wrap in turn
+takes its contact points out and wraps again the current path, whose pieces end at path points
+or at the other wraps' contact points from this or the previous pass; it stops once a pass
+changes the length by less than MULTI_WRAP_CONVERGED_M. It measures lengths, though, at each
+contact point's position in ground as first measured at the posture (a cache that re-wrapping
+does not refresh), so a wrap that touched the straight path on the first pass keeps being
+measured there. A segment with ``multi_wrap: opensim`` (what ``import-osim`` writes) reproduces
+that (:class:`_Seen`: OpenSim's lengths to 2e-5 and its moment arms to 2e-6 m on arm26's
+TRIlong, all postures): where the first pass changes, its length jumps (2.7 mm on arm26 at
+r_shoulder_elev 1.2361729 rad), and ours with it. Such a length is not the path's geometric
+one, and its moment arm not -dL/dq; ``multi_wrap: exact`` (the default) measures the wrapped
+path where it is.
+
 The moment arm is the generalized force of a unit tension carried along that path: the
 straight pieces between effective points (path points and contact points) pull on them, the
 contact points belonging to the wrap surface's body at that instant, and a moving point also
@@ -28,6 +41,8 @@ from ergocli.model.wrapping.surface import cross
 CONDITIONAL_TOLERANCE = 1e-5  # OpenSim's ConditionalPathPoint accepts values this far outside
 MULTI_WRAP_ITERATIONS = 8  # OpenSim repeats the wraps of a path with two or more surfaces...
 MULTI_WRAP_CONVERGED_M = 5e-4  # ...until its length changes by less than this [m]
+EXACT_ITERATIONS = 60  # multi_wrap: exact repeats the passes to convergence of the geodesic...
+EXACT_CONVERGED_M = 1e-13  # ...[m] (each pass contracts the change; round-off ends it)
 
 
 @dataclass(frozen=True)
@@ -83,10 +98,14 @@ class PathWrap:
 class _Entry:
     """A point of the current path: a path point or a wrap contact point, in world [m]."""
 
-    __slots__ = ("arc", "coord", "dpos", "joint", "obj", "pos", "source", "wrap")
+    __slots__ = ("arc", "coord", "dpos", "joint", "obj", "pos", "second", "seen", "source", "wrap")
 
-    def __init__(self, pos, joint, source=-1, wrap=-1, obj=None, arc=0.0, coord=-1, dpos=None):
+    def __init__(
+        self, pos, joint, source=-1, wrap=-1, obj=None, arc=0.0, coord=-1, dpos=None, second=False
+    ):
         self.pos = pos
+        self.seen = pos  # where lengths and tension directions see it (see _Seen)
+        self.second = second  # the second contact point of its wrap
         self.joint = joint
         self.source = source  # index of the path point, -1 for a contact point
         self.wrap = wrap  # index of the PathWrap of a contact point, -1 for a path point
@@ -94,6 +113,29 @@ class _Entry:
         self.arc = arc  # on the second contact point: length on the surface [m]
         self.coord = coord  # a moving point's coordinate
         self.dpos = dpos  # ... and its world velocity per unit coordinate rate [m]
+
+
+class _Seen:
+    """The positions OpenSim 4.6 measures contact points at, during one path evaluation
+    (``multi_wrap: opensim``; with ``exact`` every point is measured where it is).
+
+    OpenSim stores each PathWrap's two contact points in two point objects whose position in
+    ground is cached the first time it is asked for at a posture; re-wrapping on a later pass
+    moves the points on the surface but not that cache. Lengths (the path's and the length
+    change that picks a piece) and tension directions use the cached position, the wraps
+    themselves the current one. One contact point is remembered per (wrap, first or second).
+    """
+
+    __slots__ = ("cached", "stale")
+
+    def __init__(self, stale: bool) -> None:
+        self.cached: dict[tuple[int, bool], np.ndarray] = {}
+        self.stale = stale
+
+    def __call__(self, e: _Entry) -> np.ndarray:
+        if e.wrap < 0 or not self.stale:
+            return e.pos  # a path point does not move during the evaluation
+        return self.cached.setdefault((e.wrap, e.second), e.pos)
 
 
 class VariablePath:
@@ -106,6 +148,8 @@ class VariablePath:
         patterns: (pin_pattern, all_pattern) of the model's CoordinateMap: which speeds move
             each Pinocchio velocity, (nv_pin, nv), and each model coordinate, (n_all, nv);
             None when Pinocchio's velocities are the speeds.
+        opensim_multi_wrap: Measure a path over several wraps as OpenSim 4.6 does (see
+            :class:`_Seen`) instead of exactly.
     """
 
     def __init__(
@@ -114,9 +158,11 @@ class VariablePath:
         wraps: list[PathWrap],
         support: np.ndarray,
         patterns: tuple[np.ndarray, np.ndarray] | None = None,
+        opensim_multi_wrap: bool = False,
     ) -> None:
         self.points = list(points)
         self.wraps = list(wraps)
+        self.opensim_multi_wrap = opensim_multi_wrap
         self._support = support
         self._patterns = patterns
         self._mask = self._structural_mask()
@@ -198,32 +244,48 @@ class VariablePath:
         return path
 
     def _apply_wraps(self, path: list[_Entry], rot, trans) -> None:
-        """Insert the contact points of every wrap surface (OpenSim's applyWrapObjects)."""
+        """Insert the contact points of every wrap surface (OpenSim's applyWrapObjects).
+
+        With two or more surfaces the wraps are applied in order, each to the current path
+        (the contact points of the others included), in repeated passes until the length
+        changes by less than MULTI_WRAP_CONVERGED_M. Lengths are measured at the positions
+        OpenSim 4.6 caches (see _Seen); every entry's ``seen`` is set on return.
+        """
         n = len(self.wraps)
         if n == 0:
             return
+        seen = _Seen(self.opensim_multi_wrap and n > 1)
         order = list(range(n))
         results = [WrapStatus.NO_WRAP] * n
         last_length = math.inf
-        for sweep in range(1 if n < 2 else MULTI_WRAP_ITERATIONS):
-            for i in range(n):
-                k = order[i]
-                results[i] = WrapStatus.NO_WRAP
-                _remove_wrap(path, k)
-                span = self._span(path, self.wraps[k])
-                if span is None:
-                    return  # no active point in the wrap's range: OpenSim stops wrapping
-                results[i] = self._wrap_one(path, k, span, rot, trans)
-            length = _length(path)
-            if abs(length - last_length) < MULTI_WRAP_CONVERGED_M:
-                break
-            last_length = length
-            # the first surface did not wrap because the second holds a path point inside it:
-            # apply them the other way round
-            swap = n > 1 and results[0] == WrapStatus.NO_WRAP and results[1] == WrapStatus.INSIDE
-            if sweep == 0 and swap:
-                order[0], order[1] = 1, 0
-                _remove_wrap(path, 0)
+        try:
+            passes, converged = (
+                (MULTI_WRAP_ITERATIONS, MULTI_WRAP_CONVERGED_M)
+                if self.opensim_multi_wrap
+                else (EXACT_ITERATIONS, EXACT_CONVERGED_M)
+            )
+            for sweep in range(1 if n < 2 else passes):
+                for i in range(n):
+                    k = order[i]
+                    results[i] = WrapStatus.NO_WRAP
+                    _remove_wrap(path, k)
+                    span = self._span(path, self.wraps[k])
+                    if span is None:
+                        return  # no active point in the wrap's range: OpenSim stops wrapping
+                    results[i] = self._wrap_one(path, k, span, rot, trans, seen)
+                length = _length(path, seen)
+                if abs(length - last_length) < converged:
+                    break
+                last_length = length
+                # the first surface did not wrap because the second holds a path point inside
+                # it: apply them the other way round
+                swap = n > 1 and results[0] == WrapStatus.NO_WRAP
+                if sweep == 0 and swap and results[1] == WrapStatus.INSIDE:
+                    order[0], order[1] = 1, 0
+                    _remove_wrap(path, 0)
+        finally:
+            for e in path:
+                e.seen = seen(e)
 
     def _span(self, path: list[_Entry], w: PathWrap) -> tuple[int, int] | None:
         """Indices in the current path of the first and last active points of w's range."""
@@ -233,7 +295,7 @@ class VariablePath:
             return None
         return sources.index(active[0]), sources.index(active[-1])
 
-    def _wrap_one(self, path, k: int, span, rot, trans) -> WrapStatus:
+    def _wrap_one(self, path, k: int, span, rot, trans, seen: _Seen) -> WrapStatus:
         w = self.wraps[k]
         to_world = rot[w.joint] @ w.rotation
         origin = rot[w.joint] @ w.translation + trans[w.joint]
@@ -254,13 +316,14 @@ class VariablePath:
             if hit.status == WrapStatus.MANDATORY:
                 best, best_at = (r1, r2, hit.arc_m), j
                 break
-            change = _dist(a.pos, r1) + hit.arc_m + _dist(r2, b.pos) - _dist(a.pos, b.pos)
+            pa, pb = seen(a), seen(b)  # OpenSim measures the change from the cached ends
+            change = _dist(pa, r1) + hit.arc_m + _dist(r2, pb) - _dist(pa, pb)
             if change < best_change:
                 best, best_at, best_change = (r1, r2, hit.arc_m), j, change
         if best is not None:
             r1, r2, arc = best
             path.insert(best_at + 1, _Entry(r1, w.joint, wrap=k, obj=w.name))
-            path.insert(best_at + 2, _Entry(r2, w.joint, wrap=k, obj=w.name, arc=arc))
+            path.insert(best_at + 2, _Entry(r2, w.joint, wrap=k, obj=w.name, arc=arc, second=True))
         return status
 
     def _moment_arms(
@@ -274,9 +337,12 @@ class VariablePath:
         pos = np.array([e.pos for e in path])
         force = np.zeros((n, 3))
         for j in range(n - 1):
-            if _on_same_surface(path[j], path[j + 1]):
+            a, b = path[j], path[j + 1]
+            if _on_same_surface(a, b):
                 continue  # the arc: internal to the surface's body
-            d = pos[j + 1] - pos[j]
+            # OpenSim's direction (see _Seen); within one body the pair cancels but for a
+            # moving point's work, which wants the true direction
+            d = b.pos - a.pos if a.joint == b.joint else b.seen - a.seen
             length = math.sqrt(float(d @ d))
             if length > 0.0:
                 u = d / length  # a unit tension pulls each end towards the other
@@ -311,11 +377,15 @@ def _remove_wrap(path: list[_Entry], k: int) -> None:
     path[:] = [e for e in path if e.wrap != k]
 
 
-def _length(path: list[_Entry]) -> float:
+def _length(path: list[_Entry], seen=None) -> float:
+    """The path's length [m]: its straight pieces between the points where ``seen`` (or
+    their ``seen`` attribute) puts them, plus the arcs."""
     total = 0.0
     for a, b in zip(path, path[1:], strict=False):
         if _on_same_surface(a, b):
             total += b.arc
+        elif seen is None:
+            total += _dist(a.seen, b.seen)
         else:
-            total += _dist(a.pos, b.pos)
+            total += _dist(seen(a), seen(b))
     return total

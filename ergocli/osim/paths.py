@@ -79,7 +79,12 @@ class PathConverter:
             doc = self._path_wrap(pw, len(points))
             if doc is not None:
                 wraps.append(doc)
-        return {"path": path, "wraps": wraps} if wraps else {"path": path}
+        if not wraps:
+            return {"path": path}
+        doc = {"path": path, "wraps": wraps}
+        if len(wraps) > 1:  # measured as OpenSim 4.6 does (see SegmentSpec.multi_wrap)
+            doc["multi_wrap"] = "opensim"
+        return doc
 
     # ------------------------------------------------------------------ path points
     def _point(self, p: Node, owner: str) -> dict:

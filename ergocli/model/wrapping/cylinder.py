@@ -37,6 +37,14 @@ from ergocli.model.wrapping.surface import (
     unit,
 )
 
+# OpenSim 4.6 WrapCylinder, on a path with several wraps: it slides the contact points along
+# the axis until the lines from the ends meet the helix at its first and last samples (one per
+# 2 mm of arc) at angles to the axis equal within 0.1°, overshooting each slide by half
+SPIRAL_SAMPLE_M = 0.002  # [m] the helix's sample spacing; arcs shorter than two are not slid
+SPIRAL_TANGENCY_RAD = math.radians(0.1)
+SPIRAL_OVERSHOOT = 1.5
+SPIRAL_MAX_SLIDES = 100
+
 
 class WrapCylinder(WrapSurface):
     """A cylinder of ``radius`` and ``length`` [m] along z, centred on its frame's origin."""
@@ -111,9 +119,9 @@ class WrapCylinder(WrapSurface):
         """The contact points and arc as OpenSim 4.6 computes them.
 
         The contact points slide along the cylinder to the plane of p1, p2 and an apex (see
-        :func:`_opensim_heights`). On a path with several wraps OpenSim then iterates them
-        towards tangency with the helix (to 0.1°); we take the tangent points themselves there
-        (within that tolerance of OpenSim's). A path with a single wrap is not iterated.
+        :func:`_opensim_heights`). On a path with several wraps OpenSim then slides them on
+        towards tangency with the helix (:func:`_opensim_slides`, reproduced step by step); a
+        path with a single wrap is not iterated.
 
         The helix turns by the angle from r1 to r2 signed about +z (the short way), or by that
         minus 2π the long way round — one full turn too many when the short turn is negative
@@ -125,12 +133,11 @@ class WrapCylinder(WrapSurface):
         half = 0.5 * self.length
         if abs(z1) > half and abs(z2) > half:
             return NO_WRAP  # both contacts beyond the ends of the cylinder
-        if not single:
-            # OpenSim iterates these towards tangency (to 0.1°): take the tangent ones
-            z1, z2 = _unrolled_heights(p1, p2, r1, r2, self.radius * abs(sweep))
         r1 = np.array([r1[0], r1[1], z1])
         r2 = np.array([r2[0], r2[1], z2])
-        return WrapHit(status, r1, r2, math.hypot(self.radius * sweep, z2 - z1))
+        if not single:
+            r1, r2 = _opensim_slides(p1, p2, r1, r2, self.radius, sweep)
+        return WrapHit(status, r1, r2, math.hypot(self.radius * sweep, r2[2] - r1[2]))
 
     def _tangent_points(self, p: np.ndarray, rho: float) -> tuple[np.ndarray, np.ndarray]:
         """The two points (at p's height) where lines from p touch the cylinder in projection."""
@@ -212,6 +219,64 @@ def _slides(k: int, z_new: float, z1: float, z2: float) -> bool:
     if k == 0:
         return (z_new - z2) ** 2 < (z1 - z2) ** 2
     return (z_new - z1) ** 2 < (z2 - z1) ** 2
+
+
+def _opensim_slides(p1, p2, r1, r2, radius, sweep) -> tuple[np.ndarray, np.ndarray]:
+    """The contact points after OpenSim 4.6's tangency slides (paths with several wraps).
+
+    OpenSim samples the helix from r1 to r2 every SPIRAL_SAMPLE_M of its length; with at least
+    two samples it compares, at each end, the angle to the axis of the line from the end
+    point to its contact point with that of the chord from the contact point to the nearest
+    inner sample. Where they differ by more than SPIRAL_TANGENCY_RAD, the contact point moves
+    along the axis SPIRAL_OVERSHOOT times the way to where the line from the end point to
+    that sample crosses the contact point's axial line, and the helix is rebuilt (at most
+    SPIRAL_MAX_SLIDES times). The sample near r2 is taken on the helix turned from the already
+    moved r1 but with the rise of the helix before the move, as OpenSim does.
+
+    Args:
+        p1, p2: The piece's ends, in the cylinder frame [m].
+        r1, r2: The contact points before sliding [m].
+        radius: The cylinder's radius [m].
+        sweep: The helix's signed turn from r1 to r2 [rad] (the long way round included);
+            it does not change as the points slide along the axis.
+    """
+    r1, r2 = r1.copy(), r2.copy()
+    for _ in range(SPIRAL_MAX_SLIDES):
+        rise = float(r2[2] - r1[2])
+        n = int(math.hypot(radius * sweep, rise) / SPIRAL_SAMPLE_M)
+        if n < 2:
+            break
+        t = 1.0 / n
+        moved1 = _slide(p1, r1, _helix_point(r1, sweep * t, t * rise))
+        moved2 = _slide(p2, r2, _helix_point(r1, sweep * (1.0 - t), (1.0 - t) * rise))
+        if not (moved1 or moved2):
+            break
+    return r1, r2
+
+
+def _helix_point(r1: np.ndarray, angle: float, rise: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * r1[0] - s * r1[1], s * r1[0] + c * r1[1], r1[2] + rise])
+
+
+def _slide(p: np.ndarray, r: np.ndarray, w: np.ndarray) -> bool:
+    """One OpenSim tangency step for contact point r (moved in place along z) between end
+    point p and helix sample w; whether it moved."""
+    pr, rw = unit(r - p), unit(w - r)
+    if abs(math.acos(max(-1.0, min(1.0, pr[2]))) - math.acos(max(-1.0, min(1.0, rw[2])))) <= (
+        SPIRAL_TANGENCY_RAD
+    ):
+        return False
+    # the point of r's axial line closest to the line through p and w
+    d = w - p
+    foot = r[:2] - p[:2]
+    dd = float(d[:2] @ d[:2])
+    if dd <= 0.0:
+        return False
+    s = float(foot @ d[:2]) / dd  # where p + s d passes closest to the axial line
+    z = p[2] + s * d[2]
+    r[2] += SPIRAL_OVERSHOOT * (z - r[2])
+    return True
 
 
 def _unrolled_heights(p1, p2, r1, r2, arc) -> tuple[float, float]:
