@@ -371,3 +371,28 @@ def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
     # the weight (9.8 N) hangs on a vertical muscle of 100 N: about 10 % activation
     assert out.result.frames.optimal.all()
     assert 0.05 < out.result.frames.activations.max() < 0.15
+
+
+def test_a_translational_dof_reports_forces_in_newtons(tmp_path):
+    """A slider's required and reserve 'torques' are forces: labelled N, not N·m."""
+    doc = {
+        "name": "slider",
+        "gravity": [0.0, -9.80665, 0.0],
+        "bodies": [{"name": "block", "parent": "ground", "mass": 1.0, "joint": {
+            "type": "prismatic", "coordinates": [
+                {"name": "slide", "kind": "translational", "axis": [0, 1, 0],
+                 "range": ["-10 cm", "10 cm"]}]}}],
+        "muscles": [{"name": "lift", "segments": [{"name": "lift", "fmax": 100.0,
+                     "optimal_fiber_length": 0.2, "path": [
+                         {"body": "ground", "position": [0, 0.5, 0]},
+                         {"body": "block", "position": [0, 0, 0]}]}]}],
+    }  # fmt: skip
+    model_file = tmp_path / "slider.yaml"
+    model_file.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(f"model: {model_file}\npassive: false\n", encoding="utf-8")
+    table = runner.invoke(app, ["solve", str(scenario)])
+    assert table.exit_code == 0, table.output
+    assert "required +9.8066 N " in table.output and "arm slide" in table.output
+    out = json.loads(runner.invoke(app, ["solve", str(scenario), "--format", "json"]).output)
+    assert out["dof_units"] == {"slide": "N"}

@@ -54,8 +54,10 @@ def print_table(result: SolveResult, title: str, console=None) -> None:
     table.add_column("F [N]", justify="right")
     table.add_column("Fmax(L) [N]", justify="right")
     table.add_column("passive [N]", justify="right")
-    for d in dofs:
-        table.add_column(f"arm {d}\n\\[cm]", justify="right")  # "\\[": not rich markup
+    ratio = [result.dof_unit(k) == "N" for k in range(len(dofs))]  # a slider: N per N
+    for d, r in zip(dofs, ratio, strict=True):
+        unit = "-" if r else "cm"
+        table.add_column(f"arm {d}\n\\[{unit}]", justify="right")  # "\\[": not rich markup
     for i, name in enumerate(result.segments):
         a = result.activations[i]
         style = "bold red" if a >= 0.999 else None
@@ -66,7 +68,12 @@ def print_table(result: SolveResult, title: str, console=None) -> None:
             f"{result.active_force_N[i]:.1f}",
             f"{result.fmax_N[i]:.1f}",
             f"{result.passive_N[i]:.1f}",
-            *[f"{100 * result.moment_arms_m[k, i]:+.2f}" for k in range(len(dofs))],
+            *[
+                f"{result.moment_arms_m[k, i]:+.3f}"
+                if ratio[k]
+                else f"{100 * result.moment_arms_m[k, i]:+.2f}"
+                for k in range(len(dofs))
+            ],  # fmt: skip
             style=style,
         )
     console.print(table)
@@ -77,11 +84,13 @@ def print_table(result: SolveResult, title: str, console=None) -> None:
     console.print(f"objective         {result.objective}")
     console.print(f"free DOFs         {', '.join(dofs)}")
     for k, d in enumerate(dofs):
+        unit = result.dof_unit(k)
         console.print(
-            f"  {d:<16}required {result.required_torque_Nm[k]:+.4f} N·m   "
-            f"reserve {result.reserve_torque_Nm[k]:+.3g} N·m"
+            f"  {d:<16}required {result.required_torque_Nm[k]:+.4f} {unit}   "
+            f"reserve {result.reserve_torque_Nm[k]:+.3g} {unit}"
         )
-    console.print(f"residual          {result.residual_Nm():.2e} N·m (max over free DOFs)")
+    unit = "N·m or N" if any(result.translational) else "N·m"
+    console.print(f"residual          {result.residual_Nm():.2e} {unit} (max over free DOFs)")
     e = result.endurance()
     if e.limiting_segment is None:
         held = "no segment above Rohmert's 15 % limit"

@@ -21,7 +21,11 @@ def activations_csv(result: SweepResult) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     axis_names = list(result.columns)
-    reserve_cols = [f"reserve_{d}_Nm" for d in result.free_dofs]
+    specs = result.scenario.model.coordinate_specs
+    reserve_cols = [
+        f"reserve_{d}_{'N' if specs[i].kind == 'translational' else 'Nm'}"
+        for d, i in zip(result.free_dofs, result.scenario.free, strict=True)
+    ]
     extra = (
         ["strength_limit_" + result.load.unit.replace("·", "")]
         if result.strength_grid is not None

@@ -29,6 +29,8 @@ class SolveResult:
         reserve_torque_Nm: Reserve (missing) torque per free DOF [N·m].
         cocontraction, min_activation: c_i and lower bounds used.
         solve_time_s: Wall time of the QP solve(s) [s]; iterations: PIQP iterations.
+        translational: Per free DOF, whether it is a translation: its torques are then forces
+            [N] and its moment arms ratios [-] (empty: all rotational).
     """
 
     status: str
@@ -47,6 +49,7 @@ class SolveResult:
     min_activation: np.ndarray
     solve_time_s: float
     iterations: int
+    translational: tuple[bool, ...] = ()
 
     @property
     def active_force_N(self) -> np.ndarray:
@@ -69,6 +72,10 @@ class SolveResult:
 
         return endurance(self.segments, self.activations)
 
+    def dof_unit(self, k: int) -> str:
+        """Unit of free DOF k's torques: N·m, or N for a translation."""
+        return "N" if self.translational and self.translational[k] else "N·m"
+
     def is_optimal(self) -> bool:
         """True when the muscles hold the load without reserves."""
         return self.status == "optimal"
@@ -80,6 +87,7 @@ class SolveResult:
             "status": self.status,
             "objective": self.objective,
             "free_dofs": list(dofs),
+            "dof_units": {d: self.dof_unit(k) for k, d in enumerate(dofs)},
             "required_torque_Nm": dict(zip(dofs, self.required_torque_Nm.tolist(), strict=True)),
             "reserve_torque_Nm": dict(zip(dofs, self.reserve_torque_Nm.tolist(), strict=True)),
             "residual_Nm": self.residual_Nm(),

@@ -142,4 +142,7 @@ def make_result(
         min_activation=model.min_activation.copy(),
         solve_time_s=elapsed,
         iterations=iterations,
+        translational=tuple(
+            model.coordinate_specs[i].kind == "translational" for i in scenario.free
+        ),
     )
