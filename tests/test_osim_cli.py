@@ -247,3 +247,15 @@ def test_bad_osim_is_one_line_exit_2(tmp_path, case):
 def test_converted_document_is_plain_yaml(chain_file):
     doc = read_osim(chain_file).document
     assert yaml.safe_load(yaml.safe_dump(doc)) == doc
+
+
+def test_warnings_about_many_elements_are_grouped():
+    """One line per kind of note, not per element (a full-body model has 80 muscles)."""
+    from ergocli.osim.convert import OsimImport
+
+    notes = [f"CoordinateActuator 'r{k}': actuator ignored" for k in range(17)]
+    notes.append("<MiscThing> ignored")
+    text = OsimImport({}, notes, "m.osim").warning_text()
+    assert text.count("actuator ignored") == 1
+    assert "17 elements (CoordinateActuator 'r0', CoordinateActuator 'r1', " in text
+    assert text.endswith("; <MiscThing> ignored")

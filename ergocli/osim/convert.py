@@ -34,6 +34,7 @@ ACTUATOR_TYPES = (
 # Model parts without mechanical effect on a static balance
 _PASSIVE_PARTS = ("ControllerSet", "ProbeSet", "ContactGeometrySet", "credits", "publications",
                   "length_units", "force_units", "defaults", "assembly_accuracy")  # fmt: skip
+GROUP_SHOWN = 3  # elements named in a grouped warning before "..."
 _READ_PARTS = ("gravity", "Ground", "ground", "BodySet", "JointSet", "ForceSet", "MarkerSet",
                "ConstraintSet", "components")  # fmt: skip
 
@@ -53,12 +54,25 @@ class OsimImport:
     source: str | None = None
 
     def warning_text(self) -> str | None:
-        """All warnings as one message, or None."""
+        """All warnings as one message, or None; elements with the same note are grouped
+        ("17 elements (CoordinateActuator 'a', 'b', 'c', ...): actuator ignored")."""
         if not self.warnings:
             return None
-        return f"{self.source}: OpenSim elements ignored or approximated: " + "; ".join(
-            self.warnings
-        )
+        groups: dict[str, list[str]] = {}
+        for w in self.warnings:
+            element, sep, note = w.partition(": ")
+            if not sep:
+                element, note = "", w
+            groups.setdefault(note, []).append(element)
+        parts = []
+        for note, elements in groups.items():
+            named = [e for e in elements if e]
+            if len(named) <= 1:
+                parts.append(f"{named[0]}: {note}" if named else note)
+                continue
+            shown = ", ".join(named[:GROUP_SHOWN]) + (", ..." if len(named) > GROUP_SHOWN else "")
+            parts.append(f"{len(named)} elements ({shown}): {note}")
+        return f"{self.source}: OpenSim elements ignored or approximated: " + "; ".join(parts)
 
 
 def convert(model: Node) -> OsimImport:
