@@ -320,9 +320,12 @@ class OpenSimProbe:
         return np.array([p.get(i) for i in range(3)])
 
 
-def planar_arm_model(hand_mass: float = 1.0, kind: str = "Thelen2003Muscle") -> str:
+def planar_arm_model(
+    hand_mass: float = 1.0, kind: str = "Thelen2003Muscle", extra: str = ""
+) -> str:
     """A planar two-link arm (shoulder and elbow pins about z, gravity -y) with six muscles of
-    one type, two of them bi-articular; the hand mass sets the load."""
+    one type, two of them bi-articular; the hand mass sets the load. ``extra`` is XML added to
+    every muscle (curve properties)."""
     bodies, joints = _arm_bodies(hand_mass)
     joints = [*joints, _wrist_weld()]
     P = path_point
@@ -340,7 +343,7 @@ def planar_arm_model(hand_mass: float = 1.0, kind: str = "Thelen2003Muscle") -> 
         ("anconeus", [P("o", "/bodyset/upper", (-0.015, -0.27, 0)), P("i", "/bodyset/fore", (-0.015, -0.04, 0))],
          200.0, 0.03, 0.03, 0.0),
     ]  # fmt: skip
-    forces = [muscle(kind, n, pts, f, lo, ls, pen) for n, pts, f, lo, ls, pen in specs]
+    forces = [muscle(kind, n, pts, f, lo, ls, pen, extra) for n, pts, f, lo, ls, pen in specs]
     return document(
         "planar_arm", bodies, joints, forces, [marker("grip", "/bodyset/hand", (0, -0.05, 0))]
     )

@@ -7,6 +7,8 @@ activation, so ergocli runs ``objective: activation-squared`` with ``passive: fa
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -47,10 +49,8 @@ def test_activations_match_opensim_static_optimization(tmp_path, kind, hand_mass
     path = om.write(tmp_path, "arm", om.planar_arm_model(hand_mass, kind))
     theirs = om.opensim_static_optimization(path, posture, tmp_path / "so")
     assert "could not find a solution" not in theirs["log"]
-    if kind.startswith("Millard"):  # the passive curve is approximated: the reader says so
-        with pytest.warns(OsimWarning, match="passive fibre curve approximated"):
-            ours = _ergocli(path, posture)
-    else:
+    with warnings.catch_warnings():  # every curve is read exactly: nothing to warn about
+        warnings.simplefilter("error", OsimWarning)
         ours = _ergocli(path, posture)
     assert ours.status == "optimal"
     a_ours = dict(zip(ours.segments, ours.activations, strict=True))

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ergocli.model import millard
+
 # Thelen 2003, Eq. (3): Gaussian active force-length, shape factor gamma = 0.45 (young adults)
 ACTIVE_SHAPE = 0.45
 # Thelen 2003, Eq. (2): exponential passive curve, young adults: k_PE = 5, strain at Fmax eps0 = 0.6
@@ -113,8 +115,9 @@ class CurveSet:
     """The force-length curves of every segment, evaluated as few array operations as possible.
 
     Segments with the default curves (Thelen's Gaussian and exponential) share one vectorised
-    evaluation with per-segment shapes; tabulated curves (OpenSim RigidTendonMuscle and the
-    deprecated muscles) and Bézier curves (Millard 2012) are evaluated per segment.
+    evaluation with per-segment shapes, as do the Bézier curves of Millard 2012 muscles
+    (:mod:`ergocli.model.millard`); tabulated curves (OpenSim RigidTendonMuscle and the
+    deprecated muscles) are evaluated per segment.
 
     Args:
         active: Each segment's active curve spec (``model.spec.ActiveCurve``).
@@ -128,30 +131,42 @@ class CurveSet:
             passive, "exponential", lambda c: (c.shape, c.strain_at_fmax),
             (PASSIVE_SHAPE, PASSIVE_STRAIN_AT_FMAX),
         )  # fmt: skip
-        self._active_other = [
-            (i, c) for i, c in enumerate(active) if c.type in ("curve", "millard")
-        ]
+        self._active_millard = _bezier(active, millard.active_curves)
+        self._passive_millard = _bezier(passive, millard.passive_curves)
+        self._active_other = [(i, c) for i, c in enumerate(active) if c.type == "curve"]
         self._passive_curve = [(i, c) for i, c in enumerate(passive) if c.type == "curve"]
         self._passive_none = [i for i, c in enumerate(passive) if c.type == "none"]
         self.n = len(active)
 
     def active(self, l_norm: np.ndarray) -> np.ndarray:
         """f_L per segment; ``l_norm`` is (n_seg,) or (F, n_seg)."""
+        idx, curves = self._active_millard
+        if self.n and len(idx) == self.n:  # all Millard (Rajagopal 2015): one evaluation
+            return curves(l_norm)
         idx, shape = self._active
         out = np.empty_like(l_norm)
         out[..., idx] = active_force_length(l_norm[..., idx], shape)
         idx, width = self._degroote
         if len(idx):
             out[..., idx] = degroote_active_force_length(l_norm[..., idx], width)
+        idx, curves = self._active_millard
+        if len(idx):
+            out[..., idx] = curves(l_norm[..., idx])
         for i, c in self._active_other:
             out[..., i] = _evaluate_curve(c, l_norm[..., i])
         return out
 
     def passive(self, l_norm: np.ndarray) -> np.ndarray:
         """f_PE per segment; ``l_norm`` is (n_seg,) or (F, n_seg)."""
+        idx, curves = self._passive_millard
+        if self.n and len(idx) == self.n:
+            return curves(l_norm)
         idx, (shape, strain) = self._passive
         out = np.zeros_like(l_norm)
         out[..., idx] = passive_force_length(l_norm[..., idx], shape, strain)
+        idx, curves = self._passive_millard
+        if len(idx):
+            out[..., idx] = curves(l_norm[..., idx])
         for i, c in self._passive_curve:
             out[..., i] = _evaluate_curve(c, l_norm[..., i])
         return out
@@ -166,11 +181,12 @@ def _group(curves: list, kind: str, params, default) -> tuple[np.ndarray, object
     return idx, tuple(arr.T) if arr.ndim == 2 else arr
 
 
+def _bezier(curves: list, build) -> tuple[np.ndarray, object]:
+    idx = np.array([i for i, c in enumerate(curves) if c.type == "millard"], dtype=np.intp)
+    return idx, build([curves[i] for i in idx]) if len(idx) else None
+
+
 def _evaluate_curve(curve, x: np.ndarray) -> np.ndarray:
     x = np.asarray(x, dtype=float)
-    if curve.type == "millard":
-        from ergocli.model.millard import millard_active_force_length
-
-        return millard_active_force_length(x, curve)
     flat = [curve.function.value_slope(float(v))[0] for v in x.ravel()]
     return np.reshape(flat, x.shape)

@@ -1,496 +1,184 @@
-"""Millard et al. (2013) active force-length curve, tabulated.
+"""Millard et al. (2013) force-length curves, built from their parameters as OpenSim 4.6 does.
 
 Millard M, Uchida T, Seth A, Delp SL (2013) "Flexing computational muscle: modeling and
-simulation of musculotendon dynamics", J Biomech Eng 135(2):021005. The curve is a C2 chain
-of quintic Bézier segments set by five parameters. ergocli carries it as a cubic spline through
-147 samples of OpenSim 4.6's ``ActiveForceLengthCurve`` with its default shape (min active
-length 0.4441, transition 0.73, max active length 1.8123, shallow ascending slope 0.8616; from
-Gollapudi & Lin 2009 via Millard 2013), once with the Equilibrium muscle's floor 0.1 and once
-with the Acceleration muscle's floor 0: within 6e-5 of OpenSim's curve everywhere. Other shape
-parameters fall back to the nearest default table (the converter warns).
+simulation of musculotendon dynamics", J Biomech Eng 135(2):021005. Each curve is a C1 chain
+of quintic Bézier corners (:mod:`ergocli.model.bezier`) placed by a few parameters:
+
+* the active force-length curve f_L(l~) (OpenSim ActiveForceLengthCurve): five corners through
+  the steep ascending limb, the shallow ascending limb, the plateau at l~ = 1 and the
+  descending limb, flat at ``minimum_value`` outside [min, max] active length;
+* the passive fibre force-length curve f_PE(l~) (OpenSim FiberForceLengthCurve): a toe corner
+  and a rise to 1 at ``1 + strain_at_one_norm_force``, zero below ``1 + strain_at_zero_force``
+  and linear (slope ``stiffness_at_one_norm_force``) beyond.
+
+The corner placements and fixed shape constants are those of OpenSim 4.6's
+SmoothSegmentedFunctionFactory (the implementation of Millard 2013); tests compare every curve
+with OpenSim's own objects.
 """
 
 from __future__ import annotations
 
-from functools import cache
+from functools import lru_cache
 
 import numpy as np
 
-from ergocli.model.functions import SplineFunction
+from ergocli.model.bezier import SQRT_EPS, BezierChain, BezierCurves, corner
 
-DEFAULT_SHAPE = (0.4441, 0.73, 1.8123, 0.8616)
-_X = [
-    0.3,
-    0.37,
-    0.44,
-    0.45,
-    0.46,
-    0.47,
-    0.48,
-    0.49,
-    0.5,
-    0.51,
-    0.52,
-    0.53,
-    0.54,
-    0.55,
-    0.56,
-    0.57,
-    0.58,
-    0.59,
-    0.6,
-    0.61,
-    0.62,
-    0.63,
-    0.64,
-    0.65,
-    0.66,
-    0.67,
-    0.68,
-    0.69,
-    0.7,
-    0.71,
-    0.72,
-    0.73,
-    0.74,
-    0.75,
-    0.76,
-    0.77,
-    0.78,
-    0.79,
-    0.8,
-    0.81,
-    0.82,
-    0.83,
-    0.84,
-    0.85,
-    0.86,
-    0.87,
-    0.88,
-    0.89,
-    0.9,
-    0.91,
-    0.92,
-    0.93,
-    0.94,
-    0.95,
-    0.96,
-    0.97,
-    0.98,
-    0.99,
-    1.0,
-    1.01,
-    1.02,
-    1.03,
-    1.04,
-    1.05,
-    1.06,
-    1.07,
-    1.08,
-    1.09,
-    1.1,
-    1.11,
-    1.12,
-    1.13,
-    1.14,
-    1.15,
-    1.16,
-    1.17,
-    1.18,
-    1.19,
-    1.2,
-    1.21,
-    1.22,
-    1.23,
-    1.24,
-    1.25,
-    1.26,
-    1.27,
-    1.28,
-    1.29,
-    1.3,
-    1.31,
-    1.32,
-    1.33,
-    1.34,
-    1.35,
-    1.36,
-    1.37,
-    1.38,
-    1.39,
-    1.4,
-    1.41,
-    1.42,
-    1.43,
-    1.44,
-    1.45,
-    1.46,
-    1.47,
-    1.48,
-    1.49,
-    1.5,
-    1.51,
-    1.52,
-    1.53,
-    1.54,
-    1.55,
-    1.56,
-    1.57,
-    1.58,
-    1.59,
-    1.6,
-    1.61,
-    1.62,
-    1.63,
-    1.64,
-    1.65,
-    1.66,
-    1.67,
-    1.68,
-    1.69,
-    1.7,
-    1.71,
-    1.72,
-    1.73,
-    1.74,
-    1.75,
-    1.76,
-    1.77,
-    1.78,
-    1.79,
-    1.8,
-    1.81,
-    1.82,
-    1.83,
-    1.84,
-    1.85,
-    1.9,
-    1.95,
-    2.0,
-]
-_Y_FLOOR_01 = [
-    0.1,
-    0.1,
-    0.1,
-    0.10000418,
-    0.100100618,
-    0.100556435,
-    0.102009094,
-    0.10618946,
-    0.117653355,
-    0.140808621,
-    0.171391458,
-    0.204771559,
-    0.239255127,
-    0.274240354,
-    0.30947328,
-    0.344830179,
-    0.3802443,
-    0.415676951,
-    0.451101878,
-    0.486487801,
-    0.521787788,
-    0.556929226,
-    0.59179573,
-    0.626192537,
-    0.659777762,
-    0.691927276,
-    0.721520454,
-    0.746921508,
-    0.767020369,
-    0.782568399,
-    0.795244933,
-    0.806305246,
-    0.816445896,
-    0.826037536,
-    0.835285641,
-    0.844310869,
-    0.853188023,
-    0.861965677,
-    0.870676613,
-    0.879343662,
-    0.887983143,
-    0.896606972,
-    0.905224,
-    0.91383961,
-    0.922452539,
-    0.931058926,
-    0.939652888,
-    0.948225083,
-    0.956759833,
-    0.965228794,
-    0.973575227,
-    0.981668764,
-    0.989157473,
-    0.995085428,
-    0.998304174,
-    0.999509459,
-    0.999893381,
-    0.999989675,
-    1.0,
-    0.999985064,
-    0.999861353,
-    0.999451384,
-    0.998462508,
-    0.996441,
-    0.992785675,
-    0.986950229,
-    0.978808745,
-    0.968755197,
-    0.957375532,
-    0.945149191,
-    0.932388189,
-    0.919281269,
-    0.905942369,
-    0.892442105,
-    0.878825805,
-    0.865123623,
-    0.851356294,
-    0.837538513,
-    0.823680971,
-    0.80979163,
-    0.79587654,
-    0.781940387,
-    0.767986852,
-    0.754018872,
-    0.74003882,
-    0.726048633,
-    0.712049909,
-    0.698043979,
-    0.684031957,
-    0.67001479,
-    0.655993279,
-    0.641968113,
-    0.627939883,
-    0.613909103,
-    0.599876218,
-    0.585841617,
-    0.571805641,
-    0.55776859,
-    0.543730727,
-    0.529692288,
-    0.51565348,
-    0.501614488,
-    0.487575506,
-    0.473536891,
-    0.459499114,
-    0.445462719,
-    0.431428338,
-    0.417396712,
-    0.403368705,
-    0.389345343,
-    0.375327838,
-    0.361317641,
-    0.347316499,
-    0.333326533,
-    0.319350339,
-    0.305391138,
-    0.291452963,
-    0.277540939,
-    0.263661676,
-    0.249823853,
-    0.236039087,
-    0.222323292,
-    0.208698835,
-    0.195198086,
-    0.181869459,
-    0.168787923,
-    0.156073568,
-    0.143923257,
-    0.132656644,
-    0.122747577,
-    0.114732849,
-    0.108906186,
-    0.10507531,
-    0.102733605,
-    0.101374575,
-    0.100625637,
-    0.100242518,
-    0.100070247,
-    0.100010476,
-    0.100000061,
-    0.1,
-    0.1,
-    0.1,
-    0.1,
-    0.1,
-    0.1,
-    0.1,
-]
-_Y_FLOOR_00 = [
-    0.0,
-    0.0,
-    0.0,
-    4.8694e-05,
-    0.001481365,
-    0.010215488,
-    0.033399777,
-    0.06475584,
-    0.09853249,
-    0.133153666,
-    0.168149474,
-    0.203338308,
-    0.238635467,
-    0.273996047,
-    0.309394009,
-    0.344813235,
-    0.38024326,
-    0.415676951,
-    0.451101878,
-    0.486487801,
-    0.521787788,
-    0.556929226,
-    0.59179573,
-    0.626192537,
-    0.659777762,
-    0.691927276,
-    0.721520454,
-    0.746921508,
-    0.767020369,
-    0.782568399,
-    0.795244933,
-    0.806305246,
-    0.816445896,
-    0.826037536,
-    0.835285641,
-    0.844310869,
-    0.853188023,
-    0.861965677,
-    0.870676613,
-    0.879343662,
-    0.887983143,
-    0.896606972,
-    0.905224,
-    0.91383961,
-    0.922452539,
-    0.931058926,
-    0.939652888,
-    0.948225083,
-    0.956759833,
-    0.965228794,
-    0.973575227,
-    0.981668764,
-    0.989157473,
-    0.995085428,
-    0.998304174,
-    0.999509459,
-    0.999893381,
-    0.999989675,
-    1.0,
-    0.999985064,
-    0.999861353,
-    0.999451384,
-    0.998462508,
-    0.996441,
-    0.992785675,
-    0.986950229,
-    0.978808745,
-    0.968755197,
-    0.957375532,
-    0.945149191,
-    0.932388189,
-    0.919281269,
-    0.905942369,
-    0.892442105,
-    0.878825805,
-    0.865123623,
-    0.851356294,
-    0.837538513,
-    0.823680971,
-    0.80979163,
-    0.79587654,
-    0.781940387,
-    0.767986852,
-    0.754018872,
-    0.74003882,
-    0.726048633,
-    0.712049909,
-    0.698043979,
-    0.684031957,
-    0.67001479,
-    0.655993279,
-    0.641968113,
-    0.627939883,
-    0.613909103,
-    0.599876218,
-    0.585841617,
-    0.571805641,
-    0.55776859,
-    0.543730727,
-    0.529692288,
-    0.51565348,
-    0.501614488,
-    0.487575466,
-    0.473536492,
-    0.459497625,
-    0.445458935,
-    0.431420496,
-    0.417382394,
-    0.403344727,
-    0.389307605,
-    0.375271154,
-    0.361235518,
-    0.347200864,
-    0.333167383,
-    0.319135298,
-    0.305104871,
-    0.291076406,
-    0.277050266,
-    0.263026884,
-    0.249006778,
-    0.234990581,
-    0.220979067,
-    0.206973196,
-    0.192974178,
-    0.178983558,
-    0.165003344,
-    0.1510362,
-    0.137085739,
-    0.123156999,
-    0.109257234,
-    0.095397291,
-    0.081594164,
-    0.06787601,
-    0.054292849,
-    0.040941534,
-    0.028030223,
-    0.016059532,
-    0.006294281,
-    0.000994314,
-    4.681e-06,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-]
+# OpenSim 4.6 defaults, Millard et al. 2013 (ActiveForceLengthCurve; shape from Gollapudi &
+# Lin 2009): min / transition / max active length, shallow ascending slope, minimum value
+ACTIVE_DEFAULTS = {
+    "min_norm_active_fiber_length": 0.4441,
+    "transition_norm_fiber_length": 0.73,
+    "max_norm_active_fiber_length": 1.8123,
+    "shallow_ascending_slope": 0.8616,
+    "minimum_value": 0.1,
+}
+# OpenSim 4.6 ActiveForceLengthCurve: curviness fixed at 1 (scaled to 0.9); the plateau's
+# shoulders are 0.05 l~ wide and the steep limb's mid slope is 1.25 x its mean slope
+ACTIVE_CURVINESS = 1.0
+ACTIVE_SHOULDER = 0.05
+ACTIVE_STEEP_SLOPE_GAIN = 1.25
+# OpenSim 4.6 defaults, Millard et al. 2013 (FiberForceLengthCurve): strains at zero and at one
+# normalised force; when the optional properties are all omitted, stiffness 0.2 at low force,
+# 2 / (e1 - e0) at one normalised force and curviness 0.75
+PASSIVE_DEFAULTS = {"strain_at_zero_force": 0.0, "strain_at_one_norm_force": 0.7}
+PASSIVE_LOW_STIFFNESS = 0.2
+PASSIVE_ISO_STIFFNESS_GAIN = 2.0
+PASSIVE_CURVINESS = 0.75
+# OpenSim 4.6 FiberForceLengthCurve: the toe ends 0.1 / k_iso (or 0.1 of the span) past e0
+PASSIVE_TOE = 0.1
 
 
-@cache
-def _table(floor: float) -> SplineFunction:
-    ys = _Y_FLOOR_00 if floor < 0.05 else _Y_FLOOR_01
-    return SplineFunction(kind="simm", x=_X, y=ys)
+def _scale_curviness(c: float) -> float:
+    """OpenSim's map of a user curviness in [0, 1] to the corner fraction 0.1 + 0.8 c."""
+    return 0.1 + 0.8 * c
 
 
-def is_tabulated(curve) -> bool:
-    """True when the curve's parameters are those of a shipped table (else approximated)."""
-    shape = (
-        curve.min_norm_active_fiber_length,
-        curve.transition_norm_fiber_length,
-        curve.max_norm_active_fiber_length,
-        curve.shallow_ascending_slope,
-    )
-    return np.allclose(shape, DEFAULT_SHAPE, rtol=0, atol=1e-9) and curve.minimum_value in (
-        0.0,
-        0.1,
-    )
+@lru_cache(maxsize=256)
+def active_chain(
+    min_length: float = 0.4441,
+    transition_length: float = 0.73,
+    max_length: float = 1.8123,
+    shallow_slope: float = 0.8616,
+    minimum_value: float = 0.1,
+) -> BezierChain:
+    """The five-corner active force-length curve f_L(l~) (OpenSim createFiberActiveForceLength
+    Curve with l~_opt = 1).
+
+    Args:
+        min_length: Normalised fibre length where the steep ascending limb starts [-].
+        transition_length: Where the steep limb meets the shallow ascending limb [-].
+        max_length: Where the descending limb ends [-].
+        shallow_slope: Slope of the shallow ascending limb [1/l~].
+        minimum_value: f_L at and beyond both ends [-].
+
+    Raises:
+        ValueError: parameters OpenSim would refuse (with the bound that fails).
+    """
+    x0, x1, x2, x3, ylow, slope = (
+        min_length, transition_length, 1.0, max_length, minimum_value, shallow_slope,
+    )  # fmt: skip
+    if not (x0 >= 0 and x1 > x0 + SQRT_EPS and x2 > x1 + SQRT_EPS and x3 > x2 + SQRT_EPS):
+        raise ValueError(
+            "need 0 <= min_norm_active_fiber_length < transition_norm_fiber_length < 1 < "
+            f"max_norm_active_fiber_length, got {x0:g}, {x1:g}, {x3:g}"
+        )
+    if not 0 <= ylow < 1:
+        raise ValueError(f"minimum_value must lie in [0, 1), got {ylow:g}")
+    bound = (1 - ylow) / (x2 - x1)
+    if not 0 <= slope < bound:
+        raise ValueError(f"shallow_ascending_slope must lie in [0, {bound:.6g}), got {slope:g}")
+    c = _scale_curviness(ACTIVE_CURVINESS)
+    dx = ACTIVE_SHOULDER * x2
+    xs = x2 - dx  # start of the plateau's left shoulder
+    y1 = 1 - slope * (xs - x1)
+    x01, y01, s01 = x0 + 0.5 * (x1 - x0), 0.5 * y1, ACTIVE_STEEP_SLOPE_GAIN * y1 / (x1 - x0)
+    x1s, y1s = x1 + 0.5 * (xs - x1), y1 + 0.5 * (1 - y1)
+    x23 = (x2 + dx) + 0.5 * (x3 - (x2 + dx))
+    s23 = -1.0 / ((x3 - dx) - (x2 + dx))
+    knots = [(x0, ylow, 0.0), (x01, y01, s01), (x1s, y1s, slope), (x2, 1.0, 0.0),
+             (x23, 0.5, s23), (x3, ylow, 0.0)]  # fmt: skip
+    return _chain(knots, c, 0.0, 0.0)
 
 
-def millard_active_force_length(l_norm, curve) -> np.ndarray:
-    """f_L(l~) of a Millard curve spec (flat at its floor outside the tabulated range)."""
-    table = _table(curve.minimum_value)
-    x = np.clip(np.asarray(l_norm, dtype=float), _X[0], _X[-1])
-    flat = [table.value_slope(float(v))[0] for v in x.ravel()]
-    return np.reshape(flat, x.shape)
+@lru_cache(maxsize=256)
+def passive_chain(
+    strain_at_zero_force: float = 0.0,
+    strain_at_one_norm_force: float = 0.7,
+    stiffness_at_low_force: float | None = None,
+    stiffness_at_one_norm_force: float | None = None,
+    curviness: float | None = None,
+) -> BezierChain:
+    """The two-corner passive fibre force-length curve f_PE(l~) (OpenSim createFiberForce
+    LengthCurve); the three optional parameters are given all together or not at all.
+
+    Args:
+        strain_at_zero_force: e0, fibre strain where the force starts [-].
+        strain_at_one_norm_force: e1, fibre strain at one normalised force [-].
+        stiffness_at_low_force: Slope at the end of the toe [1/l~].
+        stiffness_at_one_norm_force: Slope at e1 and beyond [1/l~].
+        curviness: Corner curviness in [0, 1].
+
+    Raises:
+        ValueError: parameters OpenSim would refuse.
+    """
+    e0, e1 = strain_at_zero_force, strain_at_one_norm_force
+    optional = (stiffness_at_low_force, stiffness_at_one_norm_force, curviness)
+    if e1 <= e0:
+        raise ValueError(f"strain_at_one_norm_force ({e1:g}) must exceed strain_at_zero_force "
+                         f"({e0:g})")  # fmt: skip
+    if all(v is None for v in optional):
+        k_low, k_iso = PASSIVE_LOW_STIFFNESS, PASSIVE_ISO_STIFFNESS_GAIN / (e1 - e0)
+        curv = PASSIVE_CURVINESS
+    elif any(v is None for v in optional):
+        raise ValueError(
+            "stiffness_at_low_force, stiffness_at_one_norm_force and curviness are given all "
+            "together or not at all (as OpenSim requires)"
+        )
+    else:
+        k_low, k_iso, curv = optional
+    if not k_iso > 1 / (e1 - e0):
+        raise ValueError(f"stiffness_at_one_norm_force must exceed {1 / (e1 - e0):.6g}, "
+                         f"got {k_iso:g}")  # fmt: skip
+    if not 0 < k_low < 1 / (e1 - e0):
+        raise ValueError(f"stiffness_at_low_force must lie in (0, {1 / (e1 - e0):.6g}), "
+                         f"got {k_low:g}")  # fmt: skip
+    if not 0 <= curv <= 1:
+        raise ValueError(f"curviness must lie in [0, 1], got {curv:g}")
+    x_zero, x_iso = 1 + e0, 1 + e1
+    dx = min(PASSIVE_TOE / k_iso, PASSIVE_TOE * (x_iso - x_zero))
+    x_low = x_zero + dx
+    y_low = k_low * (x_low - (x_zero + 0.5 * dx))  # the toe's line meets y = 0 half-way
+    knots = [(x_zero, 0.0, 0.0), (x_low, y_low, k_low), (x_iso, 1.0, k_iso)]
+    return _chain(knots, _scale_curviness(curv), 0.0, k_iso)
+
+
+def _chain(knots, c: float, slope_lo: float, slope_hi: float) -> BezierChain:
+    pts = [corner(*a, *b, c) for a, b in zip(knots[:-1], knots[1:], strict=True)]
+    return BezierChain(
+        px=np.array([p[0] for p in pts]), py=np.array([p[1] for p in pts]),
+        slope_lo=slope_lo, slope_hi=slope_hi,
+    )  # fmt: skip
+
+
+def active_curves(specs: list) -> BezierCurves:
+    """The active curves of ``MillardActiveCurve`` specs, evaluated together."""
+    return BezierCurves(tuple(active_chain(*spec_active_parameters(s)) for s in specs))
+
+
+def passive_curves(specs: list) -> BezierCurves:
+    """The passive curves of ``MillardPassiveCurve`` specs, evaluated together."""
+    return BezierCurves(tuple(passive_chain(*spec_passive_parameters(s)) for s in specs))
+
+
+def spec_active_parameters(spec) -> tuple[float, ...]:
+    """The five parameters of a ``MillardActiveCurve``, in :func:`active_chain` order."""
+    return tuple(float(getattr(spec, k)) for k in ACTIVE_DEFAULTS)
+
+
+def spec_passive_parameters(spec) -> tuple[float | None, ...]:
+    """The five parameters of a ``MillardPassiveCurve``, in :func:`passive_chain` order."""
+    return (
+        spec.strain_at_zero_force, spec.strain_at_one_norm_force, spec.stiffness_at_low_force,
+        spec.stiffness_at_one_norm_force, spec.curviness,
+    )  # fmt: skip

@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, field_validator, model_validator
 
 from ergocli.errors import ErgoError, ModelError, UnknownNameError
+from ergocli.model import millard
 from ergocli.model.functions import Function, LinearFunction
 from ergocli.model.path_spec import PathPointSpec, PathWrapSpec, WrapObjectSpec
 from ergocli.schema import (
@@ -280,14 +281,20 @@ class DeGrooteActiveCurve(Strict):
 
 class MillardActiveCurve(Strict):
     """Millard et al. (2013, J Biomech Eng 135(2):021005) quintic Bézier active force-length
-    curve; defaults are OpenSim 4.6 ActiveForceLengthCurve's (from Gollapudi & Lin 2009)."""
+    curve; defaults are OpenSim 4.6 ActiveForceLengthCurve's (from Gollapudi & Lin 2009).
+    Parameters OpenSim would refuse are refused here too."""
 
     type: Literal["millard"] = "millard"
-    min_norm_active_fiber_length: float = 0.4441
-    transition_norm_fiber_length: float = 0.73
-    max_norm_active_fiber_length: float = 1.8123
-    shallow_ascending_slope: float = 0.8616
-    minimum_value: float = 0.1
+    min_norm_active_fiber_length: float = millard.ACTIVE_DEFAULTS["min_norm_active_fiber_length"]
+    transition_norm_fiber_length: float = millard.ACTIVE_DEFAULTS["transition_norm_fiber_length"]
+    max_norm_active_fiber_length: float = millard.ACTIVE_DEFAULTS["max_norm_active_fiber_length"]
+    shallow_ascending_slope: float = millard.ACTIVE_DEFAULTS["shallow_ascending_slope"]
+    minimum_value: float = millard.ACTIVE_DEFAULTS["minimum_value"]
+
+    @model_validator(mode="after")
+    def _buildable(self):
+        millard.active_chain(*millard.spec_active_parameters(self))
+        return self
 
 
 class CurveActiveCurve(Strict):
@@ -305,6 +312,25 @@ class ExponentialPassiveCurve(Strict):
     type: Literal["exponential"] = "exponential"
     shape: float = Field(default=5.0, gt=0)
     strain_at_fmax: float = Field(default=0.6, gt=0)
+
+
+class MillardPassiveCurve(Strict):
+    """Millard et al. (2013, J Biomech Eng 135(2):021005) quintic Bézier passive fibre
+    force-length curve (OpenSim FiberForceLengthCurve). OpenSim 4.6 defaults, Millard et al.
+    2013: strains 0 and 0.7; without the three optional shape parameters (all or none), low
+    force stiffness 0.2, stiffness 2 / (e1 - e0) at one normalised force and curviness 0.75."""
+
+    type: Literal["millard"] = "millard"
+    strain_at_zero_force: float = millard.PASSIVE_DEFAULTS["strain_at_zero_force"]
+    strain_at_one_norm_force: float = millard.PASSIVE_DEFAULTS["strain_at_one_norm_force"]
+    stiffness_at_low_force: float | None = None
+    stiffness_at_one_norm_force: float | None = None
+    curviness: float | None = None
+
+    @model_validator(mode="after")
+    def _buildable(self):
+        millard.passive_chain(*millard.spec_passive_parameters(self))
+        return self
 
 
 class CurvePassiveCurve(Strict):
@@ -325,7 +351,8 @@ ActiveCurve = Annotated[
     Field(discriminator="type"),
 ]
 PassiveCurve = Annotated[
-    ExponentialPassiveCurve | CurvePassiveCurve | NoPassiveCurve, Field(discriminator="type")
+    ExponentialPassiveCurve | MillardPassiveCurve | CurvePassiveCurve | NoPassiveCurve,
+    Field(discriminator="type"),
 ]
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ergocli.model import millard
 from ergocli.osim.document import Node
 from ergocli.osim.frames import FrameIndex
 from ergocli.osim.functions import find_function, function_doc
@@ -43,16 +44,24 @@ RIGID_TENDON_PASSIVE = (
     [-5.0, 0.998, 0.999, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5.0],
     [0.0, 0.0, 0.0, 0.0, 0.035, 0.12, 0.26, 0.55, 1.17, 2.0, 2.0, 2.0, 2.0],
 )
-# OpenSim 4.6 ActiveForceLengthCurve defaults (Millard 2013 from Gollapudi & Lin 2009); the
-# acceleration muscle's curve has a zero minimum value by default
-MILLARD_ACTIVE_KEYS = (
-    "min_norm_active_fiber_length",
-    "transition_norm_fiber_length",
-    "max_norm_active_fiber_length",
-    "shallow_ascending_slope",
-    "minimum_value",
+# OpenSim 4.6 ActiveForceLengthCurve / FiberForceLengthCurve properties (defaults: OpenSim 4.6
+# defaults, Millard et al. 2013, in ergocli.model.millard); the acceleration muscle's curve
+# has a zero minimum value by default
+MILLARD_ACTIVE_KEYS = tuple(millard.ACTIVE_DEFAULTS)
+MILLARD_PASSIVE_KEYS = (
+    "strain_at_zero_force",
+    "strain_at_one_norm_force",
+    "stiffness_at_low_force",
+    "stiffness_at_one_norm_force",
+    "curviness",
 )
 MILLARD_ACCELERATION_MINIMUM = 0.0
+# OpenSim 4.6 Millard2012EquilibriumMuscle: fiber_damping defaults to 0.1 and counts from 0.001;
+# a damped or rigid-tendon muscle sets its active curve's minimum to 0, an undamped elastic one
+# raises it to at least 0.1 (its singularity-free settings, read from the OpenSim API)
+MILLARD_DEFAULT_DAMPING = 0.1
+MILLARD_MIN_DAMPING = 1e-3
+MILLARD_UNDAMPED_MINIMUM = 0.1
 
 
 def muscle_doc(
@@ -116,30 +125,9 @@ def _curves(m: Node, notes: list[str]) -> dict:
             },
         }
     if tag.startswith("Millard2012"):
-        curve = m.child("ActiveForceLengthCurve")
-        active = {"type": "millard"}
-        if tag == "Millard2012AccelerationMuscle":
-            active["minimum_value"] = MILLARD_ACCELERATION_MINIMUM
-        if curve is not None:
-            for key in MILLARD_ACTIVE_KEYS:
-                v = curve.number(key)
-                if v is not None:
-                    active[key] = v
-        from ergocli.model.millard import is_tabulated
-        from ergocli.model.spec import MillardActiveCurve
-
-        if not is_tabulated(MillardActiveCurve(**active)):
-            notes.append(f"{m.label()}: active force-length curve with non-default shape "
-                         "approximated by OpenSim's default Millard curve")  # fmt: skip
-        passive = m.child("FiberForceLengthCurve")
-        strain = passive.number("strain_at_one_norm_force", 0.7) if passive is not None else 0.7
-        notes.append(
-            f"{m.label()}: passive fibre curve approximated by Thelen's exponential "
-            f"(strain at Fmax {strain:g}); active curve tabulated from OpenSim's (≤ 6e-5)"
-        )
         return {
-            "active_force_length": active,
-            "passive_force_length": {"type": "exponential", "shape": 4.0, "strain_at_fmax": strain},
+            "active_force_length": _millard_active(m),
+            "passive_force_length": _millard_passive(m),
         }
     if tag == "DeGrooteFregly2016Muscle":
         passive: dict = {
@@ -172,3 +160,52 @@ def _curves(m: Node, notes: list[str]) -> dict:
         else:
             raise m.error(f"<{prop}> is missing")
     return out
+
+
+def _millard_active(m: Node) -> dict:
+    """The ActiveForceLengthCurve's parameters, with the minimum value OpenSim 4.6 uses."""
+    active: dict = {"type": "millard"}
+    if m.tag == "Millard2012AccelerationMuscle":
+        active["minimum_value"] = MILLARD_ACCELERATION_MINIMUM
+    curve = m.child("ActiveForceLengthCurve")
+    if curve is not None:
+        for key in MILLARD_ACTIVE_KEYS:
+            v = curve.number(key)
+            if v is not None:
+                active[key] = v
+    if m.tag == "Millard2012EquilibriumMuscle":
+        damped = m.number("fiber_damping", MILLARD_DEFAULT_DAMPING) >= MILLARD_MIN_DAMPING
+        given = active.get("minimum_value", millard.ACTIVE_DEFAULTS["minimum_value"])
+        if damped or m.flag("ignore_tendon_compliance"):
+            active["minimum_value"] = 0.0
+        else:
+            active["minimum_value"] = max(given, MILLARD_UNDAMPED_MINIMUM)
+    try:
+        millard.active_chain(*(active.get(k, v) for k, v in millard.ACTIVE_DEFAULTS.items()))
+    except ValueError as e:
+        raise m.error(f"ActiveForceLengthCurve: {e}", hint="OpenSim refuses it too") from e
+    return active
+
+
+def _millard_passive(m: Node) -> dict:
+    """The FiberForceLengthCurve's parameters (OpenSim's defaults for those left out)."""
+    passive: dict = {"type": "millard"}
+    curve = m.child("FiberForceLengthCurve")
+    if curve is not None:
+        for key in MILLARD_PASSIVE_KEYS:
+            v = curve.number(key)
+            if v is not None:
+                passive[key] = v
+    try:
+        millard.passive_chain(
+            passive.get("strain_at_zero_force", millard.PASSIVE_DEFAULTS["strain_at_zero_force"]),
+            passive.get("strain_at_one_norm_force",
+                        millard.PASSIVE_DEFAULTS["strain_at_one_norm_force"]),
+            *(passive.get(k) for k in MILLARD_PASSIVE_KEYS[2:]),
+        )  # fmt: skip
+    except ValueError as e:
+        raise m.error(
+            f"FiberForceLengthCurve: {e}", hint="give valid values, or leave all three of "
+            "stiffness_at_low_force, stiffness_at_one_norm_force and curviness out",
+        ) from e  # fmt: skip
+    return passive
