@@ -180,3 +180,42 @@ def test_static_optimization_with_non_default_curves_matches_opensim(tmp_path, k
     # the narrow curve matters here: the default one would give other activations
     default = _ergocli(om.write(tmp_path, "default", om.planar_arm_model(1.0, kind)), posture)
     assert np.max(np.abs(default.activations - ours.activations)) > 10 * max(diff, 1e-4)
+
+
+def test_pennate_equilibrium_muscles_match_opensims_static_optimization(tmp_path):
+    """Strongly pennate Millard2012EquilibriumMuscles under a heavy hand: OpenSim 4.6's
+    StaticOptimization reads their strength with the pennation angle taken at the normalised
+    fibre length (nearly cos 1). Imported models reproduce it (``fmax_pennation:
+    opensim-millard-so``) and agree; the exact pennation would miss by more than the bound."""
+    import re
+
+    from ergocli.model.musculoskeletal import model_from_dict
+    from ergocli.osim import read_osim
+    from ergocli.scenario import scenario_from_dict
+    from ergocli.solver.static import solve_scenario
+
+    text = om.planar_arm_model(3.0, "Millard2012EquilibriumMuscle")
+    text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
+    path = om.write(tmp_path, "pennate", text)
+    posture = POSTURES[0]
+    theirs = om.opensim_static_optimization(path, posture, tmp_path / "so")
+    assert "could not find a solution" not in theirs["log"]
+    doc = read_osim(path).document
+    assert {s["fmax_pennation"] for m in doc["muscles"] for s in m["segments"]} == {
+        "opensim-millard-so"
+    }
+    diffs = {}
+    for mode in ("opensim-millard-so", "exact"):
+        for m in doc["muscles"]:
+            for s in m["segments"]:
+                s["fmax_pennation"] = mode
+        model = model_from_dict(doc, source=f"{mode}.yaml")
+        sc = scenario_from_dict({"model": mode, "posture": posture, "objective": "activation-squared",
+                                 "passive": False}, model=model)  # fmt: skip
+        ours = solve_scenario(sc)
+        assert ours.status == "optimal"
+        a = dict(zip(ours.segments, ours.activations, strict=True))
+        diffs[mode] = max(abs(a[k] - v) for k, v in theirs["activations"].items())
+    print(f"pennate Millard SO: max |activation difference| {diffs}")
+    assert diffs["opensim-millard-so"] <= 1e-6
+    assert diffs["exact"] > ACTIVATION_ATOL  # the test can fail: the quirk matters here

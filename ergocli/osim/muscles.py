@@ -109,6 +109,9 @@ def muscle_doc(
         **path_doc(m, geometry),
         "source": f"OpenSim {tag}",
     }
+    if tag == "Millard2012EquilibriumMuscle" and pennation != 0.0:
+        # OpenSim 4.6's StaticOptimization strength of this type (see SegmentSpec)
+        seg["fmax_pennation"] = "opensim-millard-so"
     return {"name": m.name, "segments": [seg]}
 
 
