@@ -245,3 +245,31 @@ def test_a_massless_leaf_body_beside_a_carrier_keeps_its_moment_arms():
         fd = -(model.segment_lengths(q + dq) - model.segment_lengths(q - dq)) / (2 * FD_STEP)
         np.testing.assert_allclose(arms[i], fd, atol=1e-8)
     assert abs(arms[model.coordinate_index("lev"), 0]) > 0.05  # [m]
+
+
+def test_a_coordinate_driving_only_spline_axes():
+    """A coordinate with no linear axis at all (only splines: no Pinocchio joint of its own)
+    is still a posture coordinate: moment arms are -dL/dq, gravity dV/dq."""
+    joint = {"type": "custom", "coordinates": [{"name": "s", "range": [-1.5, 1.5]}],
+             "transform": [
+                 {"type": "rotation", "axis": [0, 0, 1], "coordinate": "s", "function": CURVE},
+                 {"type": "translation", "axis": [1, 0, 0], "coordinate": "s", "function": SPLINE},
+                 {"type": "translation", "axis": [0, 1, 0], "coordinate": "s", "function": CURVE}]}  # fmt: skip
+    doc = {
+        "name": "only_splines",
+        "gravity": [0.0, -G, 0.0],
+        "bodies": [
+            {"name": "b", "parent": "ground", "mass": 2.0, "com": [0.1, -0.2, 0.0], "joint": joint}
+        ],  # fmt: skip
+        "muscles": [_segment("m", "ground", [0.2, 0.1, 0.0], "b", [0.05, -0.3, 0.01])],
+    }
+    model = model_from_dict(doc, source="only_splines.yaml")
+    assert model.coordinates == ("s",) and model.model.nq == 3  # three hidden joints
+    from ergocli.statics import gravity_torques
+
+    for s in (-0.8, 0.3, 1.1):
+        q, dq = np.array([s]), np.array([FD_STEP])
+        fd = -(model.segment_lengths(q + dq) - model.segment_lengths(q - dq)) / (2 * FD_STEP)
+        np.testing.assert_allclose(model.muscle_state(q).moment_arms_m[0], fd, atol=1e-8)
+        dv = (_potential(model, q + dq) - _potential(model, q - dq)) / (2 * FD_STEP)
+        np.testing.assert_allclose(gravity_torques(model, model.new_data(), q), [dv], atol=1e-7)
