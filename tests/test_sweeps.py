@@ -345,10 +345,8 @@ def test_strength_limit_is_where_the_qp_stops_holding(angle, c, objective):
     assert above.reserve_torque_Nm[0] > 0
 
 
-def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
-    """A slider's sweep takes lengths and writes metres (not degrees of metres)."""
-    from ergocli.sweeps.jobs import JointRange, posture_job
-
+def _slider_model(tmp_path):
+    """A 1 kg block on a vertical slider (range ±10 cm) held by one 100 N muscle."""
     doc = {
         "name": "slider",
         "gravity": [0.0, -9.80665, 0.0],
@@ -363,6 +361,14 @@ def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
     }  # fmt: skip
     model_file = tmp_path / "slider.yaml"
     model_file.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return model_file
+
+
+def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
+    """A slider's sweep takes lengths and writes metres (not degrees of metres)."""
+    from ergocli.sweeps.jobs import JointRange, posture_job
+
+    model_file = _slider_model(tmp_path)
     sc = scenario_from_dict({"model": str(model_file), "passive": False}, source="s.yaml")
     out = posture_job(sc, [JointRange("slide", -0.05, 0.05, 5)], tmp_path / "out", options=None)
     text = (tmp_path / "out" / "activations.csv").read_text()
@@ -375,20 +381,7 @@ def test_posture_sweep_of_a_translational_coordinate_is_in_metres(tmp_path):
 
 def test_a_translational_dof_reports_forces_in_newtons(tmp_path):
     """A slider's required and reserve 'torques' are forces: labelled N, not N·m."""
-    doc = {
-        "name": "slider",
-        "gravity": [0.0, -9.80665, 0.0],
-        "bodies": [{"name": "block", "parent": "ground", "mass": 1.0, "joint": {
-            "type": "prismatic", "coordinates": [
-                {"name": "slide", "kind": "translational", "axis": [0, 1, 0],
-                 "range": ["-10 cm", "10 cm"]}]}}],
-        "muscles": [{"name": "lift", "segments": [{"name": "lift", "fmax": 100.0,
-                     "optimal_fiber_length": 0.2, "path": [
-                         {"body": "ground", "position": [0, 0.5, 0]},
-                         {"body": "block", "position": [0, 0, 0]}]}]}],
-    }  # fmt: skip
-    model_file = tmp_path / "slider.yaml"
-    model_file.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    model_file = _slider_model(tmp_path)
     scenario = tmp_path / "s.yaml"
     scenario.write_text(f"model: {model_file}\npassive: false\n", encoding="utf-8")
     table = runner.invoke(app, ["solve", str(scenario)])
