@@ -61,12 +61,11 @@ class KinematicsBatch:
         return np.einsum("fpij,pj->fpi", self.rot[:, joint], local) + self.trans[:, joint]
 
 
-def support_matrix(model: pin.Model, coords: CoordinateMap | None = None) -> np.ndarray:
-    """(njoints, nv) booleans: coordinate v moves joint j (v on j's path to the root).
+def support_matrix(model: pin.Model) -> np.ndarray:
+    """(njoints, nv_pin) booleans: Pinocchio velocity v moves joint j (v on j's path to the root).
 
-    Without ``coords`` the columns are Pinocchio's velocity indices. With it they are the
-    model's speeds: only right for a structural pattern, never to mask ``jac`` (see
-    :class:`KinematicsBatch`).
+    Generalized forces masked with it are per Pinocchio velocity; map them to the posture's
+    speeds with :meth:`KinematicsBatch.to_speeds`.
     """
     support = np.zeros((model.njoints, model.nv), dtype=bool)
     for j in range(1, model.njoints):
@@ -75,9 +74,7 @@ def support_matrix(model: pin.Model, coords: CoordinateMap | None = None) -> np.
                 jm = model.joints[a]
                 # a mimic joint (nv = 0) moves its primary coordinate
                 support[j, jm.idx_v : jm.idx_v + jm.nvExtended] = True
-    if coords is None or coords.identity:
-        return support
-    return (support.astype(np.intp) @ coords.pin_pattern.astype(np.intp)) > 0
+    return support
 
 
 def kinematics_batch(
