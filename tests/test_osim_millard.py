@@ -182,11 +182,16 @@ def test_static_optimization_with_non_default_curves_matches_opensim(tmp_path, k
     assert np.max(np.abs(default.activations - ours.activations)) > 10 * max(diff, 1e-4)
 
 
-def test_pennate_equilibrium_muscles_match_opensims_static_optimization(tmp_path):
-    """Strongly pennate Millard2012EquilibriumMuscles under a heavy hand: OpenSim 4.6's
-    StaticOptimization reads their strength with the pennation angle taken at the normalised
-    fibre length (nearly cos 1). Imported models reproduce it (``fmax_pennation:
-    opensim-millard-so``) and agree; the exact pennation would miss by more than the bound."""
+@pytest.mark.parametrize(
+    ("kind", "mode"),
+    [("Millard2012EquilibriumMuscle", "opensim-millard"), ("DeGrooteFregly2016Muscle", "fibre")],
+)
+def test_pennate_muscles_match_opensims_static_optimization(tmp_path, kind, mode):
+    """Strongly pennate muscles under a heavy hand: OpenSim 4.6's StaticOptimization reads the
+    strength of these types from their rigid-tendon active *fibre* force (DeGroote: not
+    projected on the tendon; Millard Equilibrium: the pennation angle taken at the normalised
+    fibre length, nearly cos 1). Imported models reproduce it (``fmax_pennation``) and agree;
+    the exact pennation would miss by more than the bound."""
     import re
 
     from ergocli.model.musculoskeletal import model_from_dict
@@ -194,28 +199,52 @@ def test_pennate_equilibrium_muscles_match_opensims_static_optimization(tmp_path
     from ergocli.scenario import scenario_from_dict
     from ergocli.solver.static import solve_scenario
 
-    text = om.planar_arm_model(3.0, "Millard2012EquilibriumMuscle")
+    text = om.planar_arm_model(3.0, kind)
     text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
     path = om.write(tmp_path, "pennate", text)
     posture = POSTURES[0]
     theirs = om.opensim_static_optimization(path, posture, tmp_path / "so")
     assert "could not find a solution" not in theirs["log"]
     doc = read_osim(path).document
-    assert {s["fmax_pennation"] for m in doc["muscles"] for s in m["segments"]} == {
-        "opensim-millard-so"
-    }
+    assert {s["fmax_pennation"] for m in doc["muscles"] for s in m["segments"]} == {mode}
     diffs = {}
-    for mode in ("opensim-millard-so", "exact"):
+    for setting in (mode, "exact"):
         for m in doc["muscles"]:
             for s in m["segments"]:
-                s["fmax_pennation"] = mode
-        model = model_from_dict(doc, source=f"{mode}.yaml")
-        sc = scenario_from_dict({"model": mode, "posture": posture, "objective": "activation-squared",
-                                 "passive": False}, model=model)  # fmt: skip
+                s["fmax_pennation"] = setting
+        model = model_from_dict(doc, source=f"{setting}.yaml")
+        sc = scenario_from_dict({"model": setting, "posture": posture,
+                                 "objective": "activation-squared", "passive": False},
+                                model=model)  # fmt: skip
         ours = solve_scenario(sc)
         assert ours.status == "optimal"
         a = dict(zip(ours.segments, ours.activations, strict=True))
-        diffs[mode] = max(abs(a[k] - v) for k, v in theirs["activations"].items())
-    print(f"pennate Millard SO: max |activation difference| {diffs}")
-    assert diffs["opensim-millard-so"] <= 1e-6
-    assert diffs["exact"] > ACTIVATION_ATOL  # the test can fail: the quirk matters here
+        diffs[setting] = max(abs(a[k] - v) for k, v in theirs["activations"].items())
+    print(f"pennate {kind} SO: max |activation difference| {diffs}")
+    assert diffs[mode] <= 1e-6
+    assert diffs["exact"] > ACTIVATION_ATOL  # the test can fail: the pennation matters here
+
+
+@pytest.mark.parametrize(
+    "kind", ["Thelen2003Muscle", "RigidTendonMuscle", "Millard2012AccelerationMuscle"]
+)
+def test_pennate_muscles_of_other_types_use_the_force_along_the_tendon(tmp_path, kind):
+    """The same strongly pennate arm with the types whose StaticOptimization strength OpenSim
+    projects on the tendon: the exact pennation (the default) agrees."""
+    import re
+
+    from ergocli.osim import read_osim
+
+    text = om.planar_arm_model(3.0, kind)
+    text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
+    path = om.write(tmp_path, "pennate", text)
+    assert all("fmax_pennation" not in s for m in read_osim(path).document["muscles"]
+               for s in m["segments"])  # fmt: skip
+    theirs = om.opensim_static_optimization(path, POSTURES[0], tmp_path / "so")
+    assert "could not find a solution" not in theirs["log"]
+    ours = _ergocli(path, POSTURES[0])
+    assert ours.status == "optimal"
+    a = dict(zip(ours.segments, ours.activations, strict=True))
+    diff = max(abs(a[k] - v) for k, v in theirs["activations"].items())
+    print(f"pennate {kind} SO: max |activation difference| {diff:.2e}")
+    assert diff <= 1e-6

@@ -92,10 +92,13 @@ def fiber_state(
 
 # De Groote F, Kinney AL, Rao AV, Fregly BJ (2016) "Evaluation of direct collocation optimal
 # control problem formulations for solving the muscle redundancy problem", Ann Biomed Eng
-# 44(10):2922-2936, Appendix, Eq. (A2): three Gaussians (b1, b2, b3, b4) per row.
+# 44(10):2922-2936, Appendix, Eq. (A2): three Gaussians (b1, b2, b3, b4) per row. b11 is the
+# value OpenSim 4.6's DeGrooteFregly2016Muscle uses (0.8150671134243542, from the authors' code at
+# simtk.org/projects/optcntrlmuscle, adjusted so that f_L(1) = 1; the supplement's 0.814483 gives
+# 0.99942): imported models then give OpenSim's forces.
 DEGROOTE_ACTIVE = np.array(
     [
-        [0.814483478343008, 1.05503342897057, 0.162384573599574, 0.0633034484654646],
+        [0.8150671134243542, 1.05503342897057, 0.162384573599574, 0.0633034484654646],
         [0.433004984392647, 0.716775413397760, -0.0299471169706956, 0.200356847296188],
         [0.1, 1.0, 0.353553390593274, 0.0],
     ]

@@ -90,8 +90,11 @@ class MusculoskeletalModel:
         self.f0_N = np.array([s.fmax if s.fmax is not None else sigma * s.pcsa for _, s in segs])
         self.l_opt_m = np.array([s.optimal_fiber_length for _, s in segs])
         self.pennation_rad = np.array([s.pennation for _, s in segs])
-        # segments whose Fmax takes OpenSim's Millard StaticOptimization pennation (see spec)
-        self._so_pennation = np.array([s.fmax_pennation != "exact" for _, s in segs], dtype=bool)
+        # segments whose Fmax takes OpenSim's StaticOptimization pennation (see SegmentSpec)
+        self._fibre_fmax = np.array([s.fmax_pennation == "fibre" for _, s in segs], dtype=bool)
+        self._millard_fmax = np.array(
+            [s.fmax_pennation == "opensim-millard" for _, s in segs], dtype=bool
+        )
         self.min_activation = np.array(
             [spec.min_activation if s.min_activation is None else s.min_activation for _, s in segs]
         )
@@ -230,11 +233,13 @@ class MusculoskeletalModel:
             geom.lengths_m, self.l_opt_m, self.l_slack_m, self.pennation_rad
         )
         cos_active = cos_pen
-        if self._so_pennation.any():
+        if self._millard_fmax.any():
             # OpenSim 4.6's angle: asin(height [m] / normalised fibre length [-])
             ratio = self.l_opt_m * np.sin(self.pennation_rad) / l_norm
             quirk = np.sqrt(np.clip(1.0 - ratio * ratio, 0.0, 1.0))
-            cos_active = np.where(self._so_pennation, quirk, cos_pen)
+            cos_active = np.where(self._millard_fmax, quirk, cos_active)
+        if self._fibre_fmax.any():
+            cos_active = np.where(self._fibre_fmax, 1.0, cos_active)
         fmax = self.f0_N * self.curves.active(l_norm) * cos_active
         passive = self.f0_N * self.curves.passive(l_norm) * cos_pen
         return MuscleState(geom.lengths_m, geom.moment_arms_m, fmax, passive, l_norm)

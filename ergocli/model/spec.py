@@ -371,18 +371,20 @@ class SegmentSpec(Strict):
     numbers: that length is not the path's geometric length, nor its moment arm -dL/dq).
 
     ``fmax_pennation`` says how pennation enters Fmax(L) = F0 · f_L(l~) · cos(phi): ``exact``
-    (default) with the fibre's pennation angle; ``opensim-millard-so`` as OpenSim 4.6's
-    StaticOptimization reads a Millard2012EquilibriumMuscle's strength (its rigid-tendon active
-    force evaluates the pennation angle at the *normalised* fibre length, asin(l_opt sin(phi0) /
-    l~) with l_opt in metres, so cos(phi) is nearly 1): reproduced so that imported models give
-    OpenSim's activations; it overstates the force along the tendon by 1 / cos(phi).
+    (default) with the fibre's pennation angle, the force along the tendon. The others
+    reproduce the strength OpenSim 4.6's StaticOptimization reads (a muscle's rigid-tendon
+    active fibre force), so that imported models give OpenSim's activations; they overstate
+    the force along the tendon by up to 1 / cos(phi): ``fibre`` leaves cos(phi) out (OpenSim's
+    DeGrooteFregly2016Muscle), ``opensim-millard`` takes the angle at the *normalised* fibre
+    length, asin(l_opt sin(phi0) / l~) with l_opt in metres, so cos(phi) is nearly 1 (OpenSim's
+    Millard2012EquilibriumMuscle).
     """
 
     name: str = Field(min_length=1)
     path: list[PathPointSpec] = Field(min_length=2)
     wraps: list[PathWrapSpec] = []
     multi_wrap: Literal["exact", "opensim"] = "exact"
-    fmax_pennation: Literal["exact", "opensim-millard-so"] = "exact"
+    fmax_pennation: Literal["exact", "fibre", "opensim-millard"] = "exact"
     fmax: Force | None = None
     pcsa: Area | None = None
     optimal_fiber_length: Length

@@ -59,6 +59,13 @@ MILLARD_ACCELERATION_MINIMUM = 0.0
 # OpenSim 4.6 Millard2012EquilibriumMuscle: fiber_damping defaults to 0.1 and counts from 0.001;
 # a damped or rigid-tendon muscle sets its active curve's minimum to 0, an undamped elastic one
 # raises it to at least 0.1 (its singularity-free settings, read from the OpenSim API)
+# OpenSim 4.6 StaticOptimization reads calcInextensibleTendonActiveFiberForce: along the tendon
+# for Thelen, RigidTendon and Millard2012Acceleration muscles (checked: agreement to 1e-8), but
+# the fibre's force for DeGrooteFregly2016 and a nearly unprojected one for Millard2012Equilibrium
+SO_FMAX_PENNATION = {
+    "DeGrooteFregly2016Muscle": "fibre",
+    "Millard2012EquilibriumMuscle": "opensim-millard",
+}
 MILLARD_DEFAULT_DAMPING = 0.1
 MILLARD_MIN_DAMPING = 1e-3
 MILLARD_UNDAMPED_MINIMUM = 0.1
@@ -109,9 +116,9 @@ def muscle_doc(
         **path_doc(m, geometry),
         "source": f"OpenSim {tag}",
     }
-    if tag == "Millard2012EquilibriumMuscle" and pennation != 0.0:
-        # OpenSim 4.6's StaticOptimization strength of this type (see SegmentSpec)
-        seg["fmax_pennation"] = "opensim-millard-so"
+    if pennation != 0.0 and tag in SO_FMAX_PENNATION:
+        # the strength OpenSim 4.6's StaticOptimization reads for this type (see SegmentSpec)
+        seg["fmax_pennation"] = SO_FMAX_PENNATION[tag]
     return {"name": m.name, "segments": [seg]}
 
 
