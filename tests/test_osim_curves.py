@@ -97,3 +97,37 @@ def test_scaled_fixed_offsets_are_constants(tmp_path):
         probe.set_posture(dict(zip(ours.coordinates, q, strict=True)))
         got = ours.kinematics(q, gravity=True).gravity[0]
         np.testing.assert_allclose(got, probe.gravity_torques(ours.coordinates), atol=1e-9)
+
+
+def test_degroote_passive_force_equals_opensims(tmp_path):
+    """DeGrooteFregly2016Muscle's passive curve passes through zero at l~ = 0.2, not 1 (OpenSim's
+    correction of De Groote et al. 2016, Eq. A3): with a rigid tendon OpenSim's passive fibre
+    force along the tendon equals ours at every posture."""
+    extra = "<ignore_tendon_compliance>true</ignore_tendon_compliance>"
+    path = om.write(tmp_path, "dg", om.planar_arm_model(1.0, "DeGrooteFregly2016Muscle", extra))
+    ours = load_model(path)
+    model = osim.Model(str(path))
+    state = model.initSystem()
+    seen_short = False
+    for q in [(0.4, 1.3), (-0.9, 0.1), (2.0, 2.4), (1.0, 0.5)]:
+        for name, v in zip(ours.coordinates, q, strict=True):
+            model.getCoordinateSet().get(name).setValue(state, v)
+        model.equilibrateMuscles(state)
+        model.realizeDynamics(state)
+        mine = ours.muscle_state(np.array(q))
+        theirs = [model.getMuscles().get(n).getPassiveFiberForceAlongTendon(state)
+                  for n in ours.segments]  # fmt: skip
+        np.testing.assert_allclose(mine.passive_N, theirs, rtol=1e-12, atol=1e-9)
+        seen_short |= bool(np.any((mine.fiber_length_norm < 1.0) & (mine.passive_N > 0.0)))
+    assert seen_short  # the part below optimal length that Thelen's curve leaves at zero
+
+
+def test_thelen_defaults_are_opensims():
+    from ergocli.osim.muscles import THELEN_DEFAULTS
+
+    muscle = osim.Thelen2003Muscle()
+    assert {
+        "KshapeActive": muscle.get_KshapeActive(),
+        "KshapePassive": muscle.get_KshapePassive(),
+        "FmaxMuscleStrain": muscle.get_FmaxMuscleStrain(),
+    } == THELEN_DEFAULTS

@@ -52,6 +52,14 @@ def passive_force_length(
     return np.expm1(shape * stretched / strain_at_fmax) / np.expm1(shape)
 
 
+def degroote_passive_force_length(l_norm, shape, strain_at_fmax, min_norm_length):
+    """De Groote et al. (2016) passive f_PE through zero at ``min_norm_length`` (OpenSim 4.6's
+    DeGrooteFregly2016Muscle form; see ``spec.DeGrootePassiveCurve``)."""
+    x = np.asarray(l_norm, dtype=float)
+    offset = np.exp(shape * (np.asarray(min_norm_length) - 1.0) / strain_at_fmax)
+    return (np.exp(shape * (x - 1.0) / strain_at_fmax) - offset) / (np.exp(shape) - offset)
+
+
 def force_velocity(v_norm, shape: float = FV_SHAPE, max_eccentric: float = FV_MAX_ECCENTRIC):
     """Force-velocity factor f_V for a fully active fibre (Thelen 2003, Eq. 6 inverted).
 
@@ -134,6 +142,10 @@ class CurveSet:
             passive, "exponential", lambda c: (c.shape, c.strain_at_fmax),
             (PASSIVE_SHAPE, PASSIVE_STRAIN_AT_FMAX),
         )  # fmt: skip
+        self._passive_degroote = _group(
+            passive, "degroote", lambda c: (c.shape, c.strain_at_fmax, c.min_norm_length),
+            (4.0, 0.6, 0.2),
+        )  # fmt: skip
         self._active_millard = _bezier(active, millard.active_curves)
         self._passive_millard = _bezier(passive, millard.passive_curves)
         self._active_other = [(i, c) for i, c in enumerate(active) if c.type == "curve"]
@@ -167,6 +179,9 @@ class CurveSet:
         idx, (shape, strain) = self._passive
         out = np.zeros_like(l_norm)
         out[..., idx] = passive_force_length(l_norm[..., idx], shape, strain)
+        idx, params = self._passive_degroote
+        if len(idx):
+            out[..., idx] = degroote_passive_force_length(l_norm[..., idx], *params)
         idx, curves = self._passive_millard
         if len(idx):
             out[..., idx] = curves(l_norm[..., idx])

@@ -314,6 +314,18 @@ class ExponentialPassiveCurve(Strict):
     strain_at_fmax: float = Field(default=0.6, gt=0)
 
 
+class DeGrootePassiveCurve(Strict):
+    """De Groote et al. (2016, Ann Biomed Eng 44(10):2922, Eq. A3) passive curve as OpenSim 4.6's
+    DeGrooteFregly2016Muscle corrects it to pass through zero at ``min_norm_length``:
+    (exp(k (l~-1)/e0) - c) / (exp(k) - c), c = exp(k (min_norm_length - 1)/e0); k = 4, e0 = 0.6,
+    minimum 0.2 (OpenSim 4.6 defaults). Unlike Thelen's, it is not zero below l~ = 1."""
+
+    type: Literal["degroote"] = "degroote"
+    shape: float = Field(default=4.0, gt=0)
+    strain_at_fmax: float = Field(default=0.6, gt=0)
+    min_norm_length: float = Field(default=0.2, ge=0, lt=1)
+
+
 class MillardPassiveCurve(Strict):
     """Millard et al. (2013, J Biomech Eng 135(2):021005) quintic Bézier passive fibre
     force-length curve (OpenSim FiberForceLengthCurve). OpenSim 4.6 defaults, Millard et al.
@@ -351,7 +363,11 @@ ActiveCurve = Annotated[
     Field(discriminator="type"),
 ]
 PassiveCurve = Annotated[
-    ExponentialPassiveCurve | MillardPassiveCurve | CurvePassiveCurve | NoPassiveCurve,
+    ExponentialPassiveCurve
+    | DeGrootePassiveCurve
+    | MillardPassiveCurve
+    | CurvePassiveCurve
+    | NoPassiveCurve,
     Field(discriminator="type"),
 ]
 

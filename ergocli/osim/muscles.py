@@ -18,7 +18,8 @@ from ergocli.osim.functions import find_function, function_doc
 # physiological ones come from the papers named per muscle type below).
 # Thelen DG (2003) J Biomech Eng 125(1):70-77: KshapeActive 0.45, FmaxMuscleStrain 0.6;
 # OpenSim's Thelen2003Muscle uses KshapePassive 4.0 and min_control 0.01 by default.
-THELEN_DEFAULTS = {"KshapeActive": 0.45, "KshapePassive": 4.0, "FmaxMuscleStrain": 0.6}
+# OpenSim 4.6 Thelen2003Muscle defaults (read from its API; Thelen 2003, young adults)
+THELEN_DEFAULTS = {"KshapeActive": 0.45, "KshapePassive": 5.0, "FmaxMuscleStrain": 0.6}
 # Default lower activation bound (min_control) per type when the file gives none (OpenSim 4.6)
 MIN_CONTROL_DEFAULT = {
     "Thelen2003Muscle": 0.01,
@@ -141,8 +142,7 @@ def _curves(m: Node, notes: list[str]) -> dict:
         }
     if tag == "DeGrooteFregly2016Muscle":
         passive: dict = {
-            "type": "exponential",
-            "shape": 4.0,  # De Groote et al. 2016, Eq. A3: k_PE = 4
+            "type": "degroote",  # De Groote et al. 2016, Eq. A3 (k_PE = 4), OpenSim's form
             "strain_at_fmax": m.number("passive_fiber_strain_at_one_norm_force", 0.6),
         }
         if m.flag("ignore_passive_fiber_force"):
