@@ -123,3 +123,23 @@ def test_atomic_files_get_the_umask_mode_not_mkstemp_private(tmp_path):
     finally:
         os.umask(old)
     assert stat.S_IMODE(path.stat().st_mode) == 0o644
+
+
+def test_an_edited_model_file_is_read_again(tmp_path):
+    """Scenarios share a model per file, but an edited file is a new model (a stale cache
+    once gave a library user the previous file's muscles)."""
+    import os
+
+    from ergocli.library import data_root
+    from ergocli.scenario import scenario_from_dict
+
+    text = (data_root() / "configs" / "models" / "elbow_1dof.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "elbow.yaml"
+    path.write_text(text, encoding="utf-8")
+    first = scenario_from_dict({"model": str(path)}, source="s.yaml").model
+    assert scenario_from_dict({"model": str(path)}, source="s.yaml").model is first
+    path.write_text(text.replace("fmax: 624.3 N", "fmax: 700 N"), encoding="utf-8")
+    os.utime(path, ns=(1, 1))  # a different version even on a coarse clock
+    second = scenario_from_dict({"model": str(path)}, source="s.yaml").model
+    assert second is not first
+    assert second.f0_N[second.segments.index("BIClong")] == 700.0

@@ -77,8 +77,19 @@ class Scenario:
         )  # fmt: skip
 
 
-@lru_cache(maxsize=16)
 def _cached_model(path: str) -> MusculoskeletalModel:
+    """The model of a file, built once per version of the file (a sweep's scenarios share it;
+    an edited file is read again)."""
+    try:
+        stat = Path(path).stat()
+        version = (stat.st_mtime_ns, stat.st_size)
+    except OSError:
+        version = None  # load_model reports the missing file
+    return _model_of_version(path, version)
+
+
+@lru_cache(maxsize=16)
+def _model_of_version(path: str, version: tuple[int, int] | None) -> MusculoskeletalModel:
     return load_model(path)
 
 
