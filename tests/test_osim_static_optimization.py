@@ -84,3 +84,27 @@ def test_wrapped_arm_activations_match_opensim(tmp_path, hand_mass, posture):
     diff = max(abs(a_ours[m] - a) for m, a in theirs["activations"].items())
     print(f"wrapped arm, hand {hand_mass} kg: max |activation difference| {diff:.2e}")
     assert diff <= ACTIVATION_ATOL, (a_ours, theirs["activations"])
+
+
+@pytest.mark.parametrize(
+    "kind",
+    ["Thelen2003Muscle", "DeGrooteFregly2016Muscle", "RigidTendonMuscle",
+     "Millard2012EquilibriumMuscle", "Millard2012AccelerationMuscle"],
+)  # fmt: skip
+def test_several_postures_and_hand_loads_match_opensim(tmp_path, kind):
+    """Every modern muscle type over hand loads from light to far too heavy and two postures:
+    the same optimum where both hold the load, the same verdict otherwise."""
+    held = 0
+    for mass in (0.5, 2.0, 12.0):
+        path = om.write(tmp_path, f"arm_{mass:g}", om.planar_arm_model(mass, kind))
+        for k, posture in enumerate(POSTURES):
+            theirs = om.opensim_static_optimization(path, posture, tmp_path / f"so_{mass:g}_{k}")
+            opensim_holds = "could not find a solution" not in theirs["log"]
+            ours = _ergocli(path, posture)
+            assert (ours.status == "optimal") == opensim_holds, (mass, posture, ours.status)
+            if opensim_holds:
+                held += 1
+                a = dict(zip(ours.segments, ours.activations, strict=True))
+                diff = max(abs(a[m] - v) for m, v in theirs["activations"].items())
+                assert diff <= 1e-6, (mass, posture, diff)
+    assert 2 <= held < 6  # light loads held, the 12 kg hand not
