@@ -182,6 +182,19 @@ def test_static_optimization_with_non_default_curves_matches_opensim(tmp_path, k
     assert np.max(np.abs(default.activations - ours.activations)) > 10 * max(diff, 1e-4)
 
 
+def _pennate_arm_in_opensim(tmp_path, kind):
+    """The planar arm with every pennation at 0.45 rad and a 3 kg hand, and OpenSim's SO of it
+    at POSTURES[0] (which must succeed)."""
+    import re
+
+    text = om.planar_arm_model(3.0, kind)
+    text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
+    path = om.write(tmp_path, "pennate", text)
+    theirs = om.opensim_static_optimization(path, POSTURES[0], tmp_path / "so")
+    assert "could not find a solution" not in theirs["log"]
+    return path, theirs
+
+
 @pytest.mark.parametrize(
     ("kind", "mode"),
     [("Millard2012EquilibriumMuscle", "opensim-millard"), ("DeGrooteFregly2016Muscle", "fibre")],
@@ -192,19 +205,13 @@ def test_pennate_muscles_match_opensims_static_optimization(tmp_path, kind, mode
     projected on the tendon; Millard Equilibrium: the pennation angle taken at the normalised
     fibre length, nearly cos 1). Imported models reproduce it (``fmax_pennation``) and agree;
     the exact pennation would miss by more than the bound."""
-    import re
-
     from ergocli.model.musculoskeletal import model_from_dict
     from ergocli.osim import read_osim
     from ergocli.scenario import scenario_from_dict
     from ergocli.solver.static import solve_scenario
 
-    text = om.planar_arm_model(3.0, kind)
-    text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
-    path = om.write(tmp_path, "pennate", text)
+    path, theirs = _pennate_arm_in_opensim(tmp_path, kind)
     posture = POSTURES[0]
-    theirs = om.opensim_static_optimization(path, posture, tmp_path / "so")
-    assert "could not find a solution" not in theirs["log"]
     doc = read_osim(path).document
     assert {s["fmax_pennation"] for m in doc["muscles"] for s in m["segments"]} == {mode}
     diffs = {}
@@ -231,17 +238,11 @@ def test_pennate_muscles_match_opensims_static_optimization(tmp_path, kind, mode
 def test_pennate_muscles_of_other_types_use_the_force_along_the_tendon(tmp_path, kind):
     """The same strongly pennate arm with the types whose StaticOptimization strength OpenSim
     projects on the tendon: the exact pennation (the default) agrees."""
-    import re
-
     from ergocli.osim import read_osim
 
-    text = om.planar_arm_model(3.0, kind)
-    text = re.sub(r"<pennation_angle_at_optimal>[^<]*<", "<pennation_angle_at_optimal>0.45<", text)
-    path = om.write(tmp_path, "pennate", text)
+    path, theirs = _pennate_arm_in_opensim(tmp_path, kind)
     assert all("fmax_pennation" not in s for m in read_osim(path).document["muscles"]
                for s in m["segments"])  # fmt: skip
-    theirs = om.opensim_static_optimization(path, POSTURES[0], tmp_path / "so")
-    assert "could not find a solution" not in theirs["log"]
     ours = _ergocli(path, POSTURES[0])
     assert ours.status == "optimal"
     a = dict(zip(ours.segments, ours.activations, strict=True))
