@@ -399,6 +399,13 @@ def opensim_static_optimization(path: Path, posture: dict[str, float], out: Path
     return {"activations": dict(zip(header[1:], values[1:], strict=True)), "log": text}
 
 
+def activation_difference(ours, theirs: dict) -> float:
+    """max |ours - OpenSim's| over the muscles OpenSim's StaticOptimization reports (``ours``: a
+    SolveResult, ``theirs``: :func:`opensim_static_optimization`'s result)."""
+    mine = dict(zip(ours.segments, ours.activations, strict=True))
+    return max(abs(mine[m] - a) for m, a in theirs["activations"].items())
+
+
 def _arm_bodies(hand_mass: float = 1.0, upper_wraps: str = "", fore_wraps: str = ""):
     """Upper arm, forearm and hand of the planar test arm (shoulder and elbow pins about z)."""
     bodies = [

@@ -168,7 +168,7 @@ def test_static_optimization_with_a_coupled_patella_matches_opensim(tmp_path, fo
     ours = solve_scenario(scenario_from_dict(doc, source="so.yaml"))
     assert ours.status == "optimal"
     a_ours = dict(zip(ours.segments, ours.activations, strict=True))
-    diff = max(abs(a_ours[m] - a) for m, a in theirs["activations"].items())
+    diff = om.activation_difference(ours, theirs)
     print(f"coupled leg SO, foot {foot_mass} kg: max |activation difference| {diff:.2e}")
     assert diff <= ACTIVATION_ATOL, (a_ours, theirs["activations"])
     assert max(a_ours["vastus"], a_ours["iliacus"]) > 0.05  # a loaded case, not all at minimum

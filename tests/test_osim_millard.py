@@ -173,8 +173,7 @@ def test_static_optimization_with_non_default_curves_matches_opensim(tmp_path, k
         warnings.simplefilter("error", OsimWarning)
         ours = _ergocli(path, posture)
     assert ours.status == "optimal"
-    a_ours = dict(zip(ours.segments, ours.activations, strict=True))
-    diff = max(abs(a_ours[m] - a) for m, a in theirs["activations"].items())
+    diff = om.activation_difference(ours, theirs)
     print(f"{kind} non-default curves: max |activation difference| {diff:.2e}")
     assert diff <= ACTIVATION_ATOL
     # the narrow curve matters here: the default one would give other activations
@@ -225,8 +224,7 @@ def test_pennate_muscles_match_opensims_static_optimization(tmp_path, kind, mode
                                 model=model)  # fmt: skip
         ours = solve_scenario(sc)
         assert ours.status == "optimal"
-        a = dict(zip(ours.segments, ours.activations, strict=True))
-        diffs[setting] = max(abs(a[k] - v) for k, v in theirs["activations"].items())
+        diffs[setting] = om.activation_difference(ours, theirs)
     print(f"pennate {kind} SO: max |activation difference| {diffs}")
     assert diffs[mode] <= 1e-6
     assert diffs["exact"] > ACTIVATION_ATOL  # the test can fail: the pennation matters here
@@ -245,7 +243,6 @@ def test_pennate_muscles_of_other_types_use_the_force_along_the_tendon(tmp_path,
                for s in m["segments"])  # fmt: skip
     ours = _ergocli(path, POSTURES[0])
     assert ours.status == "optimal"
-    a = dict(zip(ours.segments, ours.activations, strict=True))
-    diff = max(abs(a[k] - v) for k, v in theirs["activations"].items())
+    diff = om.activation_difference(ours, theirs)
     print(f"pennate {kind} SO: max |activation difference| {diff:.2e}")
     assert diff <= 1e-6

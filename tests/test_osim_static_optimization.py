@@ -54,7 +54,7 @@ def test_activations_match_opensim_static_optimization(tmp_path, kind, hand_mass
         ours = _ergocli(path, posture)
     assert ours.status == "optimal"
     a_ours = dict(zip(ours.segments, ours.activations, strict=True))
-    diff = max(abs(a_ours[m] - a) for m, a in theirs["activations"].items())
+    diff = om.activation_difference(ours, theirs)
     print(f"{kind} hand {hand_mass} kg: max |activation difference| {diff:.2e}")
     assert diff <= ACTIVATION_ATOL, (a_ours, theirs["activations"])
 
@@ -81,7 +81,7 @@ def test_wrapped_arm_activations_match_opensim(tmp_path, hand_mass, posture):
     ours = _ergocli(path, posture)
     assert ours.status == "optimal"
     a_ours = dict(zip(ours.segments, ours.activations, strict=True))
-    diff = max(abs(a_ours[m] - a) for m, a in theirs["activations"].items())
+    diff = om.activation_difference(ours, theirs)
     print(f"wrapped arm, hand {hand_mass} kg: max |activation difference| {diff:.2e}")
     assert diff <= ACTIVATION_ATOL, (a_ours, theirs["activations"])
 
@@ -104,7 +104,6 @@ def test_several_postures_and_hand_loads_match_opensim(tmp_path, kind):
             assert (ours.status == "optimal") == opensim_holds, (mass, posture, ours.status)
             if opensim_holds:
                 held += 1
-                a = dict(zip(ours.segments, ours.activations, strict=True))
-                diff = max(abs(a[m] - v) for m, v in theirs["activations"].items())
+                diff = om.activation_difference(ours, theirs)
                 assert diff <= 1e-6, (mass, posture, diff)
     assert 2 <= held < 6  # light loads held, the 12 kg hand not
