@@ -8,6 +8,8 @@ Cases (median over repeats; the machine is small and noisy):
   (d) case (c) with 2 worker processes (--jobs 2), as a ratio to (c)
   (e) a wrapped arm like arm26 (ellipsoid + cylinders, a two-wrap path; tests/osim_models.py
       writes it), 200 elbow angles, against OpenSim 4.6's StaticOptimization on the same frames
+  (e') the frames of (e) as a 1 s motion (inverse dynamics, force-velocity), against OpenSim
+      likewise
   (f) a large model like Rajagopal's (37 DOF, 80 muscles, 34 cylinders), 200 elbow angles,
       against OpenSim likewise
   (g) cold start: ``ergo --help`` and ``ergo solve postures/elbow_flexion.yaml`` (wall time of
@@ -67,11 +69,15 @@ def per_frame(t_n: float, t_2: float, n: int = N_SWEEP) -> float:
 
 
 def versus_opensim(
-    label, text, name, coord, stop_rad, fixed, repeats, osim_repeats, tmp, osim_frames=N_SWEEP
-):
+    label, text, name, coord, stop_rad, fixed, repeats, osim_repeats, tmp, osim_frames=N_SWEEP,
+    motion=False,
+):  # fmt: skip
     """(label, ms/frame ergo, ms/frame OpenSim or None, frames held) of a 200-angle sweep of
     ``coord`` from 0 to ``stop_rad`` on the OpenSim model ``text`` (``fixed``: other values).
-    OpenSim solves the first ``osim_frames`` of the same frames: (T(n) - T(2)) / (n - 2)."""
+    OpenSim solves the first ``osim_frames`` of the same frames: (T(n) - T(2)) / (n - 2).
+    With ``motion`` ergo solves the frames as a 1 s motion (`ergo motion`'s path: inverse
+    dynamics with OpenSim's accelerations of the table, force-velocity); OpenSim's static
+    optimisation of a motion file is the same run either way."""
     path = osim_models.write(tmp, name, text)
     model = load_model(path)
     names = list(model.coordinates)
@@ -80,9 +86,20 @@ def versus_opensim(
         qs[:, names.index(c)] = v
     qs[:, names.index(coord)] = np.linspace(0.0, stop_rad, N_SWEEP)
     sc = scenario_from_dict({"model": str(path), "loads": []}, model=model)
-    frames = {n: FrameSet(qs[:n], np.zeros((n, 0))) for n in (2, N_SWEEP)}
-    t = {n: median_time(lambda f=f: run_frames(sc, f), repeats) for n, f in frames.items()}
-    held = int(run_frames(sc, frames[N_SWEEP]).optimal.sum())
+    if motion:  # the same frames as a motion over 1 s, with OpenSim's q, q', q''
+        from ergocli.dynamics.motion import solve_motion
+        from ergocli.dynamics.trajectory import Trajectory, table_trajectory
+
+        times = np.linspace(0.0, 1.0, N_SWEEP)
+        q, qd, qdd = table_trajectory(times, qs, times)
+        motions = {n: Trajectory(times[:n], q[:n], qd[:n], qdd[:n]) for n in (2, N_SWEEP)}
+        t = {n: median_time(lambda tr=tr: solve_motion(sc, tr), repeats)
+             for n, tr in motions.items()}  # fmt: skip
+        held = int(solve_motion(sc, motions[N_SWEEP]).optimal.sum())
+    else:
+        frames = {n: FrameSet(qs[:n], np.zeros((n, 0))) for n in (2, N_SWEEP)}
+        t = {n: median_time(lambda f=f: run_frames(sc, f), repeats) for n, f in frames.items()}
+        held = int(run_frames(sc, frames[N_SWEEP]).optimal.sum())
     ours = per_frame(t[N_SWEEP], t[2])
     theirs = None
     if osim_repeats and opensim_available():
@@ -159,6 +176,9 @@ def main() -> None:
         versus = [
             versus_opensim("(e) arm26-like wrapped arm", osim_models.arm26_like_model(),
                            "arm26_like", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 5, 3, tmp),
+            versus_opensim("(e') = (e) as a 1 s motion", osim_models.arm26_like_model(),
+                           "arm26_motion", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 5, 3, tmp,
+                           motion=True),
             versus_opensim("(f) large: 37 DOF / 80 muscles", osim_models.large_model(), "large",
                            "ulna_r_q0", 1.2, {}, 3, 0 if quick else 1, tmp, LARGE_OSIM_FRAMES),
         ]  # fmt: skip

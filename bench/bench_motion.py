@@ -3,8 +3,9 @@
 Cases (median over repeats; the machine is small and noisy):
   (a) 1000-frame elbow motion (postures/elbow_motion.yaml resampled to 1000 frames): inverse
       dynamics, Fmax(L, V), the exact one-DOF QP of every frame; target <= 0.1 s
-  (b) the same frames through PIQP one by one (the general path), for comparison
-  (c) 1000-frame motion of a two-DOF arm (tests' two_dof_arm_six_muscles), PIQP per frame
+  (b) the same frames through the general path (the exact dual solver of
+      ergocli.solver.batch, every frame of a chunk at once), for comparison
+  (c) 1000-frame motion of a two-DOF arm (tests' two_dof_arm_six_muscles), general path
   (d) the sudden load: one forward simulation of 1 s (postures/elbow_perturbation.yaml, c = 0.5)
   (e) 1000-frame upper_body motion (postures/bike_stow.yaml resampled to 1000 frames: 8 free
       DOFs, 188 segments, the scapulohumeral couplings mapped by S(q)); target <= 1 s
@@ -74,21 +75,21 @@ def two_dof_case():
 def main() -> None:
     sc, traj = elbow_case()
     t_fast = median_time(lambda: solve_motion(sc, traj), 7)
-    t_piqp = median_time(lambda: solve_motion(sc, traj, exact_single_dof=False), 3)
+    t_general = median_time(lambda: solve_motion(sc, traj, exact_single_dof=False), 3)
     print(f"(a) elbow motion, 1000 frames, exact one-DOF QP: {t_fast * 1e3:7.1f} ms "
           f"({'OK' if t_fast <= 0.1 else 'ABOVE'} the 0.1 s target)")  # fmt: skip
-    print(f"(b) the same through PIQP frame by frame:       {t_piqp * 1e3:7.1f} ms "
-          f"({t_piqp / t_fast:.1f}x)")  # fmt: skip
+    print(f"(b) the same through the general dual solver:   {t_general * 1e3:7.1f} ms "
+          f"({t_general / t_fast:.1f}x)")  # fmt: skip
     sc2, traj2 = two_dof_case()
     t_two = median_time(lambda: solve_motion(sc2, traj2), 3)
-    print(f"(c) two-DOF arm motion, 1000 frames, PIQP:      {t_two * 1e3:7.1f} ms")
+    print(f"(c) two-DOF arm motion, 1000 frames:            {t_two * 1e3:7.1f} ms")
     pert = load_scenario(postures_dir() / "elbow_perturbation.yaml")
     p2 = Load(name="P2", frame="mid_forearm", mass_kg=4.0)
     t_pert = median_time(lambda: perturb_one(pert, p2, 0.5, 1.0), 1)
     print(f"(d) sudden load, 1 s forward simulation:         {t_pert:7.2f} s")
     sc3, traj3 = upper_body_case()
     t_ub = median_time(lambda: solve_motion(sc3, traj3), 3)
-    print(f"(e) upper_body bike stow, 1000 frames, PIQP:    {t_ub * 1e3:7.1f} ms "
+    print(f"(e) upper_body bike stow, 1000 frames:          {t_ub * 1e3:7.1f} ms "
           f"({'OK' if t_ub <= 1.0 else 'ABOVE'} the 1 s target)")  # fmt: skip
 
 

@@ -240,6 +240,7 @@ def solve_motion(
         exact_single_dof: With one free DOF, solve all frames exactly at once
             (:mod:`ergocli.dynamics.single_dof`) instead of one PIQP call per frame.
     """
+    from ergocli.solver.batch import rows_of, solve_static_frames
     from ergocli.solver.piqp_backend import PiqpSolver
     from ergocli.solver.problem import frame_data
     from ergocli.solver.result import RESERVE_TOLERANCE_NM
@@ -276,13 +277,19 @@ def solve_motion(
             reserves[sl] = np.where(optimal[sl, None], 0.0, missing)  # round-off is no reserve
             fmax_all[sl], passive_all[sl], fv_all[sl], tau_all[sl] = fmax, passive, fv, tau
             continue
-        for k in range(sl.stop - sl.start):
+        exact = solve_static_frames(
+            rows_of(qp, template.pattern), qp.b, qp.weights, qp.linear, template.x_l[:n],
+            template.x_u[:n], qp.row_scale, float(template.c[n]) if m else 1.0,
+        )  # fmt: skip
+        xs, ok = exact.x, exact.optimal
+        for k in np.flatnonzero(~exact.certified):  # not settled exactly: PIQP
             template.load(qp, k, c)
-            x, status, _, _ = solve_frame(solver)
-            f = start + k
-            acts[f] = np.clip(x[:n], template.x_l[:n], 1.0)
-            reserves[f] = qp.row_scale[k] * (x[n : n + m] - x[n + m : n + 2 * m])
-            optimal[f] = status == "optimal"
+            solver.invalidate()
+            xs[k], status, _, _ = solve_frame(solver, exact=False)
+            ok[k] = status == "optimal"
+        acts[sl] = np.clip(xs[:, :n], template.x_l[:n], 1.0)
+        reserves[sl] = qp.row_scale * (xs[:, n : n + m] - xs[:, n + m : n + 2 * m])
+        optimal[sl] = ok
         fmax_all[sl], passive_all[sl], fv_all[sl], tau_all[sl] = fmax, passive, fv, tau
     return MotionResult(
         trajectory.time_s.copy(), model.segments, model.muscle_of, tuple(scenario.free_names),

@@ -22,7 +22,7 @@ def result_json(
 
 
 def timings_json(result: SolveResult) -> str:
-    """The ``timings.json`` document of a solve: wall time [s] and PIQP iterations."""
+    """The ``timings.json`` document of a solve: wall time [s] and solver iterations."""
     doc = {"solve_time_s": result.solve_time_s, "iterations": result.iterations}
     return json.dumps(doc, indent=2) + "\n"
 
@@ -118,7 +118,7 @@ def print_table(result: SolveResult, title: str, console=None, reactions: bool =
         console.print(f"                  above the 7.9 % sustained-hold limit: {listed}")
     console.print(
         f"solve time        {1e3 * result.solve_time_s:.3f} ms "
-        f"({result.iterations} PIQP iterations)"
+        f"({result.iterations} solver iterations)"
     )
 
 

@@ -28,7 +28,8 @@ class SolveResult:
         required_torque_Nm: tau_required at the free DOFs [N·m].
         reserve_torque_Nm: Reserve (missing) torque per free DOF [N·m].
         cocontraction, min_activation: c_i and lower bounds used.
-        solve_time_s: Wall time of the QP solve(s) [s]; iterations: PIQP iterations.
+        solve_time_s: Wall time of the QP solve(s) [s]; iterations: Newton steps of the exact
+            solver (ergocli.solver.batch), or PIQP's iterations where PIQP answered.
         translational: Per free DOF, whether it is a translation: its torques are then forces
             [N] and its moment arms ratios [-] (empty: all rotational).
         reactions: Joint reaction wrenches (ergocli.reactions.JointReactions), when asked.

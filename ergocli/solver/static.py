@@ -65,8 +65,44 @@ def reserves_of(template: ProblemTemplate, x: np.ndarray) -> np.ndarray:
     return template.row_scale * (x[n : n + m] - x[n + m : n + 2 * m])
 
 
-def solve_frame(solver: PiqpSolver, known_feasible: bool | None = None, rhs_only: bool = False):
+def solve_exact(template: ProblemTemplate, known_feasible: bool | None = None):
+    """The frame held in ``template`` by the exact dual solver (:mod:`ergocli.solver.batch`).
+
+    Returns:
+        (x, status, solve time [s], Newton steps), or None if the frame is not certified.
+    """
+    import time
+
+    from ergocli.solver.batch import DenseRows, PatternRows, solve_static_frames
+
+    t0 = time.perf_counter()
+    t = template
+    n, m = t.n_segments, t.n_free
+    if t.pattern is None:
+        rows = DenseRows(np.ascontiguousarray(t.A[None, :, :n]))
+    else:
+        rows = PatternRows(t.pattern, t.A_nz[None])
+    known = None if known_feasible is None else np.array([int(known_feasible)])
+    out = solve_static_frames(
+        rows, t.b[None], 0.5 * t.p_diag[None, :n], t.c[None, :n], t.x_l[:n], t.x_u[:n],
+        t.row_scale[None], float(t.c[n]) if m else 1.0, known,
+    )  # fmt: skip
+    if not out.certified[0]:
+        return None
+    status = "optimal" if out.optimal[0] else "infeasible"
+    return out.x[0], status, time.perf_counter() - t0, int(out.iterations[0])
+
+
+def solve_frame(
+    solver: PiqpSolver,
+    known_feasible: bool | None = None,
+    rhs_only: bool = False,
+    exact: bool = True,
+):
     """Solve the frame held in ``solver.template``, confirming any reserve.
+
+    The exact dual solver answers first; a frame it does not certify goes to PIQP (``exact``
+    False: straight to PIQP).
 
     With the exact L1 penalty a reserve appears only if the load cannot be held, or if rho is
     below the equilibrium multiplier; re-solving with rho × 1e3 tells the two apart (if that
@@ -80,9 +116,14 @@ def solve_frame(solver: PiqpSolver, known_feasible: bool | None = None, rhs_only
         rhs_only: Only the required torques changed since the last solve.
 
     Returns:
-        (x, status, solve time [s], PIQP iterations)
+        (x, status, solve time [s], iterations: Newton steps or PIQP's)
     """
     t = solver.template
+    if exact:
+        answer = solve_exact(t, known_feasible)
+        if answer is not None:
+            solver.invalidate()  # PIQP has not seen this frame
+            return answer
     sol = solver.solve(rhs_only=rhs_only)
     x, elapsed, iters = sol.x, sol.solve_time_s, sol.iterations
     needs_reserve = t.n_free > 0 and abs(reserves_of(t, x)).max() > RESERVE_TOLERANCE_NM

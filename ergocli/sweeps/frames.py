@@ -14,12 +14,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ergocli.scenario.loader import Scenario
+from ergocli.solver.batch import rows_of, solve_static_frames
 from ergocli.solver.piqp_backend import PiqpSolver
 from ergocli.solver.problem import frame_data
 from ergocli.solver.static import frame_template, solve_frame
 from ergocli.statics import LoadSet, required_torques_batch
 
-BLOCK = 64  # frames per block (the unit of work of a parallel run) for small models
+BLOCK = 256  # frames per block (the unit of work of a parallel run) for small models
 WRAPPED_BLOCK = 256  # for small models with wraps: their path geometry is array code over the
 # block's frames, with a fixed cost per segment and block that larger blocks spread thinner
 LARGE_BLOCK = 16  # for large models, so the per-block (F, nv, n_seg) arrays stay in cache
@@ -76,7 +77,7 @@ class FrameArrays:
         reserves_Nm: Missing torque per free DOF, (F, n_free) [N·m].
         required_Nm: Required torque per free DOF, (F, n_free) [N·m].
         residual_Nm: max |R·F + tau_p + reserve - tau| per frame, (F,) [N·m].
-        iterations: PIQP iterations per frame, (F,).
+        iterations: Solver iterations per frame (Newton steps, or PIQP's), (F,).
         solve_time_s: Wall time of the whole run [s].
         extra: Further per-frame columns (joint reactions, support and grip forces), name ->
             (F,), or None.
@@ -110,7 +111,8 @@ class FrameArrays:
 
 
 def solve_block(scenario: Scenario, frames: FrameSet) -> FrameArrays:
-    """Solve the frames of one block (at most a few hundred) with one PIQP solver."""
+    """Solve the frames of one block (at most a few hundred) at once: the exact dual solver
+    (:mod:`ergocli.solver.batch`), and PIQP for any frame it does not certify."""
     if scenario.contacts is not None and not scenario.contacts.empty:
         from ergocli.sweeps.contact_frames import solve_block_with_contacts
 
@@ -135,25 +137,28 @@ def solve_block(scenario: Scenario, frames: FrameSet) -> FrameArrays:
     tau_qp = tau[[int(np.argmax(np.abs(tau).max(axis=1, initial=0.0)))]] if same_posture else tau
     template = frame_template(scenario)
     qp = frame_data(arms, states.fmax_N, passive, tau_qp, c, scenario.objective, template.pattern)
-    solver = PiqpSolver(template)
-
-    out_x = np.empty((n_frames, template.size))
-    optimal = np.empty(n_frames, dtype=bool)
-    iterations = np.empty(n_frames, dtype=np.int64)
     codes = np.full(n_frames, UNKNOWN) if frames.feasible is None else frames.feasible
-    for f in range(n_frames):
-        if not same_posture:
-            template.load(qp, f, c)
-        else:  # one posture: only the required torques change
-            if f == 0:
-                template.load(qp, 0, c)
-            template.set_rhs(tau[f], qp.passive_torque[0])
-        known = None if codes[f] == UNKNOWN else bool(codes[f] == KNOWN_FEASIBLE)
-        x, status, _, iters = solve_frame(solver, known, rhs_only=same_posture and f > 0)
-        out_x[f] = x
-        optimal[f] = status == "optimal"
-        iterations[f] = iters
     n, m = template.n_segments, template.n_free
+    # one posture: only the required torques change
+    b = (tau - qp.passive_torque[0]) / qp.row_scale[0] if same_posture else qp.b
+    exact = solve_static_frames(
+        rows_of(qp, template.pattern), b, qp.weights, qp.linear, template.x_l[:n],
+        template.x_u[:n], qp.row_scale, float(template.c[n]) if m else 1.0, codes,
+    )  # fmt: skip
+    out_x, optimal, iterations = exact.x, exact.optimal, exact.iterations
+    left = np.flatnonzero(~exact.certified)
+    if len(left):  # frames the exact solver did not settle: PIQP, one at a time
+        solver = PiqpSolver(template)
+        for f in left:
+            template.load(qp, 0 if same_posture else f, c)
+            if same_posture:
+                template.set_rhs(tau[f], qp.passive_torque[0])
+            known = None if codes[f] == UNKNOWN else bool(codes[f] == KNOWN_FEASIBLE)
+            solver.invalidate()
+            x, status, _, iters = solve_frame(solver, known, exact=False)
+            out_x[f] = x
+            optimal[f] = status == "optimal"
+            iterations[f] = iters
     activations = np.clip(out_x[:, :n], template.x_l[:n], 1.0)
     reserves = qp.row_scale * (out_x[:, n : n + m] - out_x[:, n + m : n + 2 * m])
     # R·(a·Fmax + Fp) from the QP's rows (A = R·Fmax / s), with the activations as reported

@@ -1,0 +1,473 @@
+"""The static QP of many frames at once, solved exactly through its dual (projected Newton).
+
+The QP of :mod:`ergocli.solver.problem` is separable in the activations:
+
+    minimise    sum_i w_i alpha_i² + l_i alpha_i  +  rho · sum_k (r+_k + r-_k)
+    subject to  A alpha + r+ - r- = b,   lo <= alpha <= hi,   r+, r- >= 0
+
+(l_i = -2 w_i c_i). For a multiplier lambda of the m equality rows the Lagrangian is minimised
+by alpha_i(lambda) = clip((A^T lambda - l)_i / (2 w_i), lo_i, hi_i) and by bounded reserves only
+if |lambda_k| <= rho, so the dual is the m-dimensional problem
+
+    maximise  D(lambda) = sum_i (w_i alpha_i² + (l_i - (A^T lambda)_i) alpha_i) + lambda^T b
+    over      -rho <= lambda_k <= rho,
+
+concave, piecewise quadratic, with gradient b - A alpha(lambda) and curvature -A_S W A_S^T over
+the segments S strictly inside their bounds. It is maximised by a projected Newton method with
+an Armijo line search, every frame of a block at once (m is the number of free DOFs, a few to a
+few tens, so each step solves small m × m systems).
+
+A frame's answer is certified by the KKT conditions, which hold by construction except one: the
+activations are inside their bounds, they minimise the Lagrangian at lambda, |lambda| <= rho,
+and a reserve is non-zero only on a row whose multiplier is at ±rho with the sign that row
+needs. What remains is primal feasibility, |b - A alpha - r| on the other rows, checked to
+:data:`CERTIFIED` (scaled units; the QP is convex, so a KKT point is its global optimum, and
+strictly convex in alpha when every w_i > 0, so alpha is unique). A frame that is not certified
+within :data:`MAX_NEWTON` steps is left to PIQP by the caller.
+
+A segment with w_i = 0 (no force at its length under ``pam``) neither costs nor acts; it is put
+at its lower bound.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+CERTIFIED = 1e-12  # |b - A alpha| on rows without a reserve [scaled: rows are O(1)]
+MAX_NEWTON = 30  # Newton steps per frame before the frame is left to PIQP
+ROUND_OFF = 64 * np.finfo(float).eps  # per operation chain, in the certificate's bound
+REGULARISATION = 1e-11  # relative, on the m × m curvature (a row with no segment inside)
+
+
+class DenseRows:
+    """A (F, m, n) block of scaled torque per unit activation (or (1, m, n) for one posture)."""
+
+    def __init__(self, A: np.ndarray, At: np.ndarray | None = None) -> None:
+        self.A = A
+        # contiguous transposes: numpy hands batched products of contiguous blocks to BLAS
+        self.At = np.ascontiguousarray(np.swapaxes(A, 1, 2)) if At is None else At
+
+    def take(self, rows: np.ndarray) -> DenseRows:
+        return self if self.A.shape[0] == 1 else DenseRows(self.A[rows], self.At[rows])
+
+    def absolute(self) -> DenseRows:
+        return DenseRows(np.abs(self.A), np.abs(self.At))
+
+    def transpose_times(self, lam: np.ndarray) -> np.ndarray:
+        """A^T lambda, (F, n)."""
+        return np.matmul(self.At, lam[:, :, None])[:, :, 0]
+
+    def times(self, alpha: np.ndarray) -> np.ndarray:
+        """A alpha, (F, m)."""
+        return np.matmul(self.A, alpha[:, :, None])[:, :, 0]
+
+    def curvature(self, d: np.ndarray) -> np.ndarray:
+        """A diag(d) A^T, (F, m, m)."""
+        return np.matmul(self.A * d[:, None, :], self.At)
+
+    def blocked(self, up: np.ndarray, down: np.ndarray) -> np.ndarray:
+        """Per row, whether some segment acting on it could still move with a rising
+        multiplier (a positive entry not ``up``, or a negative one not ``down``), (F, m)."""
+        return np.any(((self.A > 0) & ~up[:, None, :]) | ((self.A < 0) & ~down[:, None, :]), axis=2)
+
+
+class PatternRows:
+    """The same for a sparse problem: A's values at a fixed pattern (CSC order), (F, nnz).
+
+    The curvature sums, over the segments, the products of the pattern entries a segment has on
+    rows k and l; those (entry, entry, segment) triples are found once per pattern.
+    """
+
+    def __init__(self, pattern, A_nz: np.ndarray, pairs=None) -> None:
+        self.pattern, self.A_nz = pattern, A_nz
+        self.pairs = pairs if pairs is not None else _pairs(pattern)
+
+    def take(self, rows: np.ndarray) -> PatternRows:
+        if self.A_nz.shape[0] == 1:
+            return self
+        return PatternRows(self.pattern, self.A_nz[rows], self.pairs)
+
+    def absolute(self) -> PatternRows:
+        return PatternRows(self.pattern, np.abs(self.A_nz), self.pairs)
+
+    def transpose_times(self, lam: np.ndarray) -> np.ndarray:
+        p = self.pattern
+        out = np.zeros((lam.shape[0], p.shape[1]))
+        if p.nnz:
+            starts, cols = self.pairs.col_starts, self.pairs.col_ids
+            values = np.broadcast_to(self.A_nz, (lam.shape[0], p.nnz)) * lam[:, p.rows]
+            out[:, cols] = np.add.reduceat(values, starts, axis=1)
+        return out
+
+    def times(self, alpha: np.ndarray) -> np.ndarray:
+        p = self.pattern
+        values = np.broadcast_to(self.A_nz, (alpha.shape[0], p.nnz)) * alpha[:, p.cols]
+        return p.row_reduce(values, np.add)
+
+    def curvature(self, d: np.ndarray) -> np.ndarray:
+        p, t = self.pattern, self.pairs
+        m = p.shape[0]
+        out = np.zeros((d.shape[0], m * m))
+        if len(t.first):
+            a = np.broadcast_to(self.A_nz, (d.shape[0], p.nnz))
+            values = a[:, t.first] * a[:, t.second] * d[:, t.segment]
+            out[:, t.target_ids] = np.add.reduceat(values, t.target_starts, axis=1)
+        return out.reshape(-1, m, m)
+
+    def blocked(self, up: np.ndarray, down: np.ndarray) -> np.ndarray:
+        p = self.pattern
+        a = np.broadcast_to(self.A_nz, (up.shape[0], p.nnz))
+        moving = ((a > 0) & ~up[:, p.cols]) | ((a < 0) & ~down[:, p.cols])
+        return p.row_reduce(moving.astype(float), np.maximum) > 0
+
+
+@dataclass(frozen=True)
+class _Pairs:
+    first: np.ndarray
+    second: np.ndarray
+    segment: np.ndarray
+    target_ids: np.ndarray
+    target_starts: np.ndarray
+    col_ids: np.ndarray
+    col_starts: np.ndarray
+
+
+def _pairs(pattern) -> _Pairs:
+    """Every ordered pair of pattern entries in one column, sorted by their (row, row) cell."""
+    m = pattern.shape[0]
+    first, second, segment = [], [], []
+    col_ids, col_starts = np.unique(pattern.cols, return_index=True)
+    bounds = [*col_starts, pattern.nnz]
+    for c, (s, e) in zip(col_ids, zip(bounds[:-1], bounds[1:], strict=True), strict=True):
+        idx = np.arange(s, e)
+        first.append(np.repeat(idx, len(idx)))
+        second.append(np.tile(idx, len(idx)))
+        segment.append(np.full(len(idx) ** 2, c))
+    if first:
+        first, second, segment = (np.concatenate(v) for v in (first, second, segment))
+    else:
+        first = second = segment = np.zeros(0, dtype=np.intp)
+    cell = pattern.rows[first] * m + pattern.rows[second]
+    order = np.argsort(cell, kind="stable")
+    first, second, segment, cell = first[order], second[order], segment[order], cell[order]
+    target_ids, target_starts = np.unique(cell, return_index=True)
+    return _Pairs(first, second, segment, target_ids, target_starts, col_ids, col_starts)
+
+
+@dataclass(frozen=True)
+class BatchSolution:
+    """Solutions of F frames.
+
+    Attributes:
+        x: [alpha, r+, r-] per frame in the QP's variable layout, (F, n + 2m).
+        multipliers: lambda per frame, (F, m).
+        certified: Whether the frame meets the KKT conditions (else x is not to be used).
+        iterations: Newton steps per frame.
+    """
+
+    x: np.ndarray
+    multipliers: np.ndarray
+    certified: np.ndarray
+    iterations: np.ndarray
+
+
+def solve_dual(
+    rows: DenseRows | PatternRows,
+    b: np.ndarray,
+    weights: np.ndarray,
+    linear: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    rho: float,
+    start: np.ndarray | None = None,
+) -> BatchSolution:
+    """Solve F frames of the QP (module docstring).
+
+    Args:
+        rows: A, per frame or one for all frames.
+        b: Right-hand sides, (F, m).
+        weights: w_i, (F, n) or (1, n).
+        linear: l_i, (F, n) or (1, n).
+        lo, hi: Activation bounds, (n,).
+        rho: Penalty on the (scaled) reserves.
+        start: Multipliers to start from, (F, m) (default 0).
+    """
+    n_frames, m = b.shape
+    n = len(lo)
+    weights = np.broadcast_to(weights, (n_frames, n))
+    linear = np.broadcast_to(linear, (n_frames, n))
+    if isinstance(rows, DenseRows):
+        used = np.flatnonzero(np.any(rows.A != 0.0, axis=(0, 1)))
+        if len(used) < n:  # segments acting on no free DOF rest at clip(c): solve the others
+            return _without_idle(rows, used, b, weights, linear, lo, hi, rho, start)
+    acts = weights > 0
+    inv2w = np.where(acts, 0.5 / np.where(acts, weights, 1.0), 0.0)
+    eye = np.eye(m)
+    if start is None:  # the multipliers of the problem without activation bounds
+        H = _regularised(rows.curvature(np.broadcast_to(inv2w, (n_frames, n))), eye)
+        rhs = b + rows.times(np.broadcast_to(linear * inv2w, (n_frames, n)))
+        start = np.linalg.solve(H, rhs[:, :, None])[:, :, 0]
+    lam = np.clip(start, -rho, rho)
+    alpha = np.empty((n_frames, n))
+    grad = np.empty((n_frames, m))
+    certified = np.zeros(n_frames, dtype=bool)
+    iterations = np.zeros(n_frames, dtype=np.int64)
+
+    def evaluate(sub, lam_s, rows_s):
+        """alpha(lambda), the dual value and its gradient for the frames ``rows_s``."""
+        v = sub.transpose_times(lam_s)
+        u = (v - linear[rows_s]) * inv2w[rows_s]
+        a = np.where(acts[rows_s], np.clip(u, lo, hi), lo)
+        w = weights[rows_s]
+        value = np.einsum("fn,fn->f", w * a + linear[rows_s] - v, a)
+        value += np.einsum("fm,fm->f", lam_s, b[rows_s])
+        return a, u, value, b[rows_s] - sub.times(a)
+
+    def round_off(lam_s, u_s, rows_s):
+        """A bound on the round-off of b - A alpha(lambda) (large multipliers)."""
+        absolute = rows.absolute().take(rows_s)
+        inside = (u_s > lo) & (u_s < hi) & acts[rows_s]
+        magnitude = absolute.transpose_times(np.abs(lam_s)) + np.abs(linear[rows_s])
+        error = np.where(inside, magnitude * inv2w[rows_s], 0.0)
+        bound = ROUND_OFF * (absolute.times(error + hi) + np.abs(b[rows_s]))
+        return CERTIFIED + bound.max(axis=1)
+
+    def ray_maximum(sub, d, u_s, g_s, lam_s, rows_s):
+        """The exact maximiser t >= 0 of D(lambda + t d), up to the box |lambda| <= rho.
+
+        Along the ray a_i(t) = clip(u_i + t du_i) and D' = d^T (b - A alpha(t)) is piecewise
+        linear and non-increasing: it falls by s_i du_i per unit t (s = A^T d) while segment
+        i moves between its bounds. Its zero is found between the sorted events where
+        segments start and stop moving.
+        """
+        s_i = sub.transpose_times(d)
+        du = s_i * inv2w[rows_s]
+        c = s_i * du  # >= 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_lo, t_hi = (lo - u_s) / du, (hi - u_s) / du
+        t_in = np.where(du > 0, t_lo, np.where(du < 0, t_hi, np.inf))
+        t_out = np.where(du > 0, t_hi, np.where(du < 0, t_lo, np.inf))
+        t_in = np.maximum(t_in, 0.0)
+        never = ~(t_out > 0) | (du == 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            to_bound = np.where(
+                d > 0, (rho - lam_s) / d, np.where(d < 0, (-rho - lam_s) / d, np.inf)
+            )
+        t_max = np.minimum(to_bound.min(axis=1, initial=np.inf), 1e300)
+        t_in = np.where(never, np.inf, t_in)
+        t_out = np.where(never, np.inf, t_out)
+        times = np.minimum(np.concatenate((t_in, t_out), axis=1), t_max[:, None])
+        deltas = np.concatenate((np.where(never, 0.0, -c), np.where(never, 0.0, c)), axis=1)
+        order = np.argsort(times, axis=1, kind="stable")
+        times = np.take_along_axis(times, order, axis=1)
+        slope = np.cumsum(np.take_along_axis(deltas, order, axis=1), axis=1)
+        start = np.einsum("fm,fm->f", d, g_s)  # D'(0) > 0: an ascent direction
+        rise = slope[:, :-1] * np.diff(times, axis=1)
+        values = start[:, None] + np.concatenate(
+            (np.zeros((len(d), 1)), np.cumsum(rise, axis=1)), axis=1
+        )  # D' at each event
+        below = values <= 0.0
+        first = np.argmax(below, axis=1)
+        crossed = below.any(axis=1)
+        j = np.maximum(first - 1, 0)
+        rows_f = np.arange(len(d))
+        fall = -slope[rows_f, j]
+        root = times[rows_f, j] + values[rows_f, j] / np.where(fall > 0, fall, np.inf)
+        t = np.where(crossed & (first > 0), root, t_max)
+        return np.where(start > 0, np.minimum(t, t_max), 0.0)
+
+    todo = np.arange(n_frames)
+    sub = rows.take(todo)
+    a, u, value, g = evaluate(sub, lam, todo)
+    alpha[:], grad[:] = a, g
+    for _ in range(MAX_NEWTON + 1):
+        if len(todo) == 0:
+            break
+        lam_t = lam[todo]
+        held = ((lam_t >= rho) & (g > 0)) | ((lam_t <= -rho) & (g < 0))  # a reserve takes it
+        open_g = np.where(held, 0.0, g)
+        miss = np.abs(open_g).max(axis=1, initial=0.0)
+        done = miss <= CERTIFIED
+        near = ~done & (miss <= 1e3 * CERTIFIED * np.maximum(1.0, np.abs(lam_t).max(axis=1)))
+        if near.any():  # large multipliers: allow the round-off of A alpha(lambda) itself
+            done[near] = miss[near] <= round_off(lam_t[near], u[near], todo[near])
+        certified[todo[done]] = True
+        keep = ~done
+        if not keep.any() or _ == MAX_NEWTON:
+            break
+        todo, lam_t, held, open_g = todo[keep], lam_t[keep], held[keep], open_g[keep]
+        a, u, value = a[keep], u[keep], value[keep]
+        sub = rows.take(todo)
+        # a row all of whose segments are already pinned at the bound that helps it cannot
+        # be met: the dual rises linearly along its multiplier up to the penalty, so it goes
+        # there in one move (the activations, and every gradient, stay as they are)
+        up, down = (u >= hi) | ~acts[todo], (u <= lo) | ~acts[todo]
+        rising, falling = open_g > CERTIFIED, open_g < -CERTIFIED
+        jump = (rising & ~sub.blocked(up, down)) | (falling & ~sub.blocked(down, up))
+        if jump.any():
+            lam_t = np.where(jump, np.where(rising, rho, -rho), lam_t)
+            lam[todo] = lam_t
+            a, u, value, g_new = evaluate(sub, lam_t, todo)
+            held = held | jump
+            open_g = np.where(held, 0.0, g_new)
+        u_before = u
+        inside = (u > lo) & (u < hi) & acts[todo]
+        curvature = sub.curvature(np.where(inside, inv2w[todo], 0.0))
+        at_bound = (lam_t >= rho) | (lam_t <= -rho)
+        for _k in range(m + 1):  # rows at the box that the step would push out stay put
+            free = ~held
+            H = _regularised(curvature * free[:, :, None] * free[:, None, :], eye, held)
+            step = np.linalg.solve(H, open_g[:, :, None])[:, :, 0]
+            out = at_bound & ~held & (np.sign(step) == np.sign(lam_t))
+            if not out.any():
+                break
+            held, open_g = held | out, np.where(out, 0.0, open_g)
+        iterations[todo] += 1
+        # the full step when it ends near the maximum along its ray (0 <= D'(1) <= D'(0)/10:
+        # the last steps, where the active set has settled); else the exact maximum
+        full = np.clip(lam_t + step, -rho, rho)
+        a, u, value, g = evaluate(sub, full, todo)
+        slope = np.einsum("fm,fm->f", step, g)
+        past = (slope < 0.0) | (slope > 0.1 * np.einsum("fm,fm->f", step, open_g))
+        if past.any():
+            k = np.flatnonzero(past)
+            sub_k = rows.take(todo[k])
+            t = ray_maximum(sub_k, step[k], u_before[k], open_g[k], lam_t[k], todo[k])
+            # no ascent along the step (round-off) where one was needed: left to PIQP
+            stuck = np.zeros(len(todo), dtype=bool)
+            stuck[k] = ~(t > 0) & (np.abs(open_g[k]).max(axis=1, initial=0.0) > CERTIFIED)
+            full[k] = np.clip(lam_t[k] + t[:, None] * step[k], -rho, rho)
+            ak, uk, vk, gk = evaluate(sub_k, full[k], todo[k])
+            a[k], u[k], value[k], g[k] = ak, uk, vk, gk
+        else:
+            stuck = np.zeros(len(todo), dtype=bool)
+        lam_t = full
+        lam[todo] = lam_t
+        alpha[todo], grad[todo] = a, g
+        todo, a, u, value, g = (v[~stuck] for v in (todo, a, u, value, g))
+    x = np.zeros((n_frames, n + 2 * m))
+    x[:, :n] = alpha
+    at_up = (lam >= rho) & (grad > 0)
+    at_lo = (lam <= -rho) & (grad < 0)
+    x[:, n : n + m] = np.where(at_up, grad, 0.0)
+    x[:, n + m :] = np.where(at_lo, -grad, 0.0)
+    return BatchSolution(x, lam, certified, iterations)
+
+
+def _regularised(H: np.ndarray, eye: np.ndarray, held: np.ndarray | None = None) -> np.ndarray:
+    """H plus REGULARISATION × its mean diagonal (at least 1) on the diagonal; rows ``held``
+    get 1 (their step is zero: their right-hand side is)."""
+    if held is not None:
+        H = H + eye * held[:, :, None]
+    scale = np.maximum(np.einsum("fkk->f", H) / max(len(eye), 1), 1.0)
+    return H + (REGULARISATION * scale)[:, None, None] * eye
+
+
+def _without_idle(rows, used, b, weights, linear, lo, hi, rho, start) -> BatchSolution:
+    """solve_dual on the segments in ``used``; the others at their Lagrangian minimum, which
+    does not depend on lambda: clip(-l / 2w) = clip(c), or lo without capacity."""
+    n, m = len(lo), b.shape[1]
+    part = solve_dual(
+        DenseRows(np.ascontiguousarray(rows.A[:, :, used])), b, weights[:, used],
+        linear[:, used], lo[used], hi[used], rho, start,
+    )  # fmt: skip
+    acts = weights > 0
+    idle = np.where(acts, np.clip(-linear * np.where(acts, 0.5 / np.where(acts, weights, 1.0),
+                                                     0.0), lo, hi), lo)  # fmt: skip
+    x = np.zeros((len(b), n + 2 * m))
+    x[:, :n] = idle
+    x[:, used] = part.x[:, : len(used)]
+    x[:, n:] = part.x[:, len(used) :]
+    return BatchSolution(x, part.multipliers, part.certified, part.iterations)
+
+
+__all__ = ["BatchSolution", "DenseRows", "PatternRows", "solve_dual"]
+
+
+DENSE_UP_TO = 20_000  # m × n entries per frame below which a sparse problem's rows go dense
+
+
+def rows_of(qp, pattern) -> DenseRows | PatternRows:
+    """The rows of precomputed :class:`~ergocli.solver.problem.FrameData` (dense when small:
+    the dual's products are then plain batched matrix products)."""
+    if pattern is None:
+        return DenseRows(qp.A)
+    if pattern.shape[0] * pattern.shape[1] > DENSE_UP_TO:
+        return PatternRows(pattern, qp.A_nz)
+    A = np.zeros((len(qp.A_nz), *pattern.shape))
+    A[:, pattern.rows, pattern.cols] = qp.A_nz
+    return DenseRows(A)
+
+
+@dataclass(frozen=True)
+class StaticFrames:
+    """Frames solved as :func:`ergocli.solver.static.solve_frame` would solve them.
+
+    Attributes:
+        x: Solution vectors, (F, n + 2m) (rows of uncertified frames are to be ignored).
+        optimal: The load is held without reserves.
+        certified: The frame is solved (else the caller solves it another way).
+        iterations: Newton steps.
+    """
+
+    x: np.ndarray
+    optimal: np.ndarray
+    certified: np.ndarray
+    iterations: np.ndarray
+
+
+def solve_static_frames(
+    rows: DenseRows | PatternRows,
+    b: np.ndarray,
+    weights: np.ndarray,
+    linear: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    row_scale: np.ndarray,
+    rho: float,
+    known: np.ndarray | None = None,
+) -> StaticFrames:
+    """The reserve-confirming solve of ``solve_frame`` for F frames at once.
+
+    A frame with a reserve above :data:`~ergocli.solver.result.RESERVE_TOLERANCE_NM` is
+    re-solved with rho × HEAVIER_PENALTY (from its multipliers) unless it is known to be
+    infeasible: with the exact penalty a reserve appears either because the load cannot be
+    held or because rho is below the multiplier, and the stiffer problem tells them apart.
+
+    Args:
+        row_scale: s_k per frame or one for all, (F, m) or (1, m) [N·m per scaled unit].
+        known: Per frame 1 (feasible), 0 (infeasible) or -1 (unknown), or None.
+    """
+    from ergocli.solver.result import RESERVE_TOLERANCE_NM
+    from ergocli.solver.static import HEAVIER_PENALTY
+
+    n, m = len(lo), b.shape[1]
+    first = solve_dual(rows, b, weights, linear, lo, hi, rho)
+    x, certified, iterations = first.x, first.certified, first.iterations.copy()
+
+    def reserve(xs, scale):
+        return np.abs(scale * (xs[:, n : n + m] - xs[:, n + m :])).max(axis=1, initial=0.0)
+
+    scale = np.broadcast_to(row_scale, b.shape)
+    needs = certified & (reserve(x, scale) > RESERVE_TOLERANCE_NM)
+    if known is not None:
+        needs &= known != 0
+    again = np.flatnonzero(needs)
+    if len(again):
+        w = np.broadcast_to(weights, (len(b), n))[again]
+        lin = np.broadcast_to(linear, (len(b), n))[again]
+        stiff = solve_dual(
+            rows.take(again), b[again], w, lin, lo, hi, rho * HEAVIER_PENALTY,
+            start=first.multipliers[again],
+        )  # fmt: skip
+        iterations[again] += stiff.iterations
+        took = again[stiff.certified]
+        x = x.copy()
+        x[took] = stiff.x[stiff.certified]
+    optimal = certified & (reserve(x, scale) <= RESERVE_TOLERANCE_NM)
+    return StaticFrames(x, optimal, certified, iterations)
+
+
+__all__ += ["StaticFrames", "rows_of", "solve_static_frames"]
