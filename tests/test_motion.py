@@ -233,7 +233,7 @@ def test_exact_single_dof_path_equals_the_piqp_path():
     traj = motion_trajectory(sc)
     fast = solve_motion(sc, traj)
     slow = solve_motion(sc, traj, exact_single_dof=False)
-    np.testing.assert_allclose(fast.activations, slow.activations, atol=2e-5)  # PIQP ~1e-6
+    np.testing.assert_allclose(fast.activations, slow.activations, atol=1e-10)  # both exact
     assert np.array_equal(fast.optimal, slow.optimal)
 
 

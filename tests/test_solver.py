@@ -10,7 +10,7 @@ from ergocli.solver.problem import build_problem
 from ergocli.solver.static import build_frame, solve_scenario
 
 EQUILIBRIUM_TOL_NM = 1e-6  # the bound on |R·F + tau_p + reserve - tau_req|
-BOUND_TOL = 1e-6  # activations are accurate to ~1e-6 (PIQP eps 1e-10)
+BOUND_TOL = 1e-12  # the exact solver puts activations at their bounds to round-off
 
 
 def kkt_violation(result, scenario, bound_tol: float = BOUND_TOL) -> float:
@@ -76,7 +76,7 @@ def test_equilibrium_and_kkt_elbow(elbow_scenario, c, objective):
     assert r.status == "optimal"
     assert r.residual_Nm() <= EQUILIBRIUM_TOL_NM
     assert np.max(np.abs(r.reserve_torque_Nm)) <= 1e-6
-    assert kkt_violation(r, sc) <= 1e-5
+    assert kkt_violation(r, sc) <= 1e-10  # the exact solver: round-off (PIQP left ~1e-6)
     reference = scipy_reference(sc)
     np.testing.assert_allclose(r.activations, reference, atol=1e-5)
     # PIQP's optimum is no worse than SLSQP's (same objective, evaluated independently)
@@ -99,7 +99,7 @@ def test_equilibrium_and_kkt_two_dof_arm(two_dof_arm_six_muscles):
     r = solve_scenario(sc)
     assert r.status == "optimal"
     assert r.residual_Nm() <= EQUILIBRIUM_TOL_NM
-    assert kkt_violation(r, sc) <= 1e-5
+    assert kkt_violation(r, sc) <= 1e-10  # the exact solver: round-off (PIQP left ~1e-6)
     np.testing.assert_allclose(r.activations, scipy_reference(sc), atol=1e-5)
     tri = [i for i, m in enumerate(sc.model.muscle_of) if m == "triceps"]
     np.testing.assert_allclose(sc.cocontraction[tri], 0.3)
