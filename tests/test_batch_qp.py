@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from ergocli.solver import batch
-from ergocli.solver.batch import DenseRows, PatternRows, solve_dual, solve_static_frames
+from ergocli.solver.batch import DenseRows, solve_dual, solve_static_frames
 from ergocli.solver.piqp_backend import PiqpSolver
-from ergocli.solver.problem import RESERVE_PENALTY, Pattern, ProblemTemplate
+from ergocli.solver.problem import RESERVE_PENALTY, ProblemTemplate
 from ergocli.solver.static import solve_frame
 
 RHO = RESERVE_PENALTY
@@ -95,17 +95,6 @@ def test_the_certificate_refuses_an_unfinished_answer(rng, monkeypatch):
     assert sol.certified.mean() < 0.5
     for f in np.flatnonzero(sol.certified):
         assert kkt(A[f], b[f], w[f], lin[f], lo, hi, sol.x[f]) < 1e-8  # as above
-
-
-def test_sparse_rows_give_the_dense_answer(rng):
-    A, b, w, lin, lo, hi, mask = random_problems(rng, frames=60, m=6, n=30, density=0.3)
-    dense = solve_dual(DenseRows(A), b, w, lin, lo, hi, RHO)
-    pattern = Pattern(mask)
-    sparse = solve_dual(PatternRows(pattern, A[:, pattern.rows, pattern.cols]), b, w, lin, lo,
-                        hi, RHO)  # fmt: skip
-    both = dense.certified & sparse.certified
-    assert both.mean() > 0.9
-    np.testing.assert_allclose(sparse.x[both], dense.x[both], atol=1e-9)
 
 
 def test_one_posture_for_many_right_hand_sides(rng):

@@ -99,9 +99,10 @@ def test_large_sparse_problem_is_optimal_by_kkt(synthetic_scenario, rng):
         r = solve_scenario(sc, q=q)
         assert r.status == "optimal"
         assert r.residual_Nm() <= 1e-6
-        # with 1000+ variables an interior-point solution leaves inactive activations at
-        # ~1e-6..1e-5 rather than 0: count those below 1e-4 as at the bound
-        assert kkt_violation(r, sc) <= 1e-9
+        # PIQP answers problems this large (batch.DENSE_UP_TO): an interior-point solution
+        # leaves inactive activations at ~1e-6..1e-5 rather than 0: those below 1e-4 count
+        # as at the bound
+        assert kkt_violation(r, sc, bound_tol=1e-4) <= 1e-7
 
 
 def test_large_model_blocks_equal_single_solves(synthetic_scenario, rng):

@@ -277,14 +277,19 @@ def solve_motion(
             reserves[sl] = np.where(optimal[sl, None], 0.0, missing)  # round-off is no reserve
             fmax_all[sl], passive_all[sl], fv_all[sl], tau_all[sl] = fmax, passive, fv, tau
             continue
-        exact = solve_static_frames(
-            rows_of(qp, template.pattern), qp.b, qp.weights, qp.linear, template.x_l[:n],
-            template.x_u[:n], qp.row_scale, float(template.c[n]) if m else 1.0,
-        )  # fmt: skip
-        xs, ok = exact.x, exact.optimal
-        for k in np.flatnonzero(~exact.certified):  # not settled exactly: PIQP
+        rows = rows_of(qp, template.pattern)
+        if rows is None:  # beyond the exact solver's size: PIQP for every frame
+            xs, ok = np.empty((len(tau), template.size)), np.empty(len(tau), dtype=bool)
+            left = range(len(tau))
+        else:
+            exact = solve_static_frames(
+                rows, qp.b, qp.weights, qp.linear, template.x_l[:n], template.x_u[:n],
+                qp.row_scale, float(template.c[n]) if m else 1.0,
+            )  # fmt: skip
+            xs, ok = exact.x, exact.optimal
+            left = np.flatnonzero(~exact.certified)
+        for k in left:  # not settled exactly: PIQP
             template.load(qp, k, c)
-            solver.invalidate()
             xs[k], status, _, _ = solve_frame(solver, exact=False)
             ok[k] = status == "optimal"
         acts[sl] = np.clip(xs[:, :n], template.x_l[:n], 1.0)

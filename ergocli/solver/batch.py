@@ -73,89 +73,6 @@ class DenseRows:
         return np.any(((self.A > 0) & ~up[:, None, :]) | ((self.A < 0) & ~down[:, None, :]), axis=2)
 
 
-class PatternRows:
-    """The same for a sparse problem: A's values at a fixed pattern (CSC order), (F, nnz).
-
-    The curvature sums, over the segments, the products of the pattern entries a segment has on
-    rows k and l; those (entry, entry, segment) triples are found once per pattern.
-    """
-
-    def __init__(self, pattern, A_nz: np.ndarray, pairs=None) -> None:
-        self.pattern, self.A_nz = pattern, A_nz
-        self.pairs = pairs if pairs is not None else _pairs(pattern)
-
-    def take(self, rows: np.ndarray) -> PatternRows:
-        if self.A_nz.shape[0] == 1:
-            return self
-        return PatternRows(self.pattern, self.A_nz[rows], self.pairs)
-
-    def absolute(self) -> PatternRows:
-        return PatternRows(self.pattern, np.abs(self.A_nz), self.pairs)
-
-    def transpose_times(self, lam: np.ndarray) -> np.ndarray:
-        p = self.pattern
-        out = np.zeros((lam.shape[0], p.shape[1]))
-        if p.nnz:
-            starts, cols = self.pairs.col_starts, self.pairs.col_ids
-            values = np.broadcast_to(self.A_nz, (lam.shape[0], p.nnz)) * lam[:, p.rows]
-            out[:, cols] = np.add.reduceat(values, starts, axis=1)
-        return out
-
-    def times(self, alpha: np.ndarray) -> np.ndarray:
-        p = self.pattern
-        values = np.broadcast_to(self.A_nz, (alpha.shape[0], p.nnz)) * alpha[:, p.cols]
-        return p.row_reduce(values, np.add)
-
-    def curvature(self, d: np.ndarray) -> np.ndarray:
-        p, t = self.pattern, self.pairs
-        m = p.shape[0]
-        out = np.zeros((d.shape[0], m * m))
-        if len(t.first):
-            a = np.broadcast_to(self.A_nz, (d.shape[0], p.nnz))
-            values = a[:, t.first] * a[:, t.second] * d[:, t.segment]
-            out[:, t.target_ids] = np.add.reduceat(values, t.target_starts, axis=1)
-        return out.reshape(-1, m, m)
-
-    def blocked(self, up: np.ndarray, down: np.ndarray) -> np.ndarray:
-        p = self.pattern
-        a = np.broadcast_to(self.A_nz, (up.shape[0], p.nnz))
-        moving = ((a > 0) & ~up[:, p.cols]) | ((a < 0) & ~down[:, p.cols])
-        return p.row_reduce(moving.astype(float), np.maximum) > 0
-
-
-@dataclass(frozen=True)
-class _Pairs:
-    first: np.ndarray
-    second: np.ndarray
-    segment: np.ndarray
-    target_ids: np.ndarray
-    target_starts: np.ndarray
-    col_ids: np.ndarray
-    col_starts: np.ndarray
-
-
-def _pairs(pattern) -> _Pairs:
-    """Every ordered pair of pattern entries in one column, sorted by their (row, row) cell."""
-    m = pattern.shape[0]
-    first, second, segment = [], [], []
-    col_ids, col_starts = np.unique(pattern.cols, return_index=True)
-    bounds = [*col_starts, pattern.nnz]
-    for c, (s, e) in zip(col_ids, zip(bounds[:-1], bounds[1:], strict=True), strict=True):
-        idx = np.arange(s, e)
-        first.append(np.repeat(idx, len(idx)))
-        second.append(np.tile(idx, len(idx)))
-        segment.append(np.full(len(idx) ** 2, c))
-    if first:
-        first, second, segment = (np.concatenate(v) for v in (first, second, segment))
-    else:
-        first = second = segment = np.zeros(0, dtype=np.intp)
-    cell = pattern.rows[first] * m + pattern.rows[second]
-    order = np.argsort(cell, kind="stable")
-    first, second, segment, cell = first[order], second[order], segment[order], cell[order]
-    target_ids, target_starts = np.unique(cell, return_index=True)
-    return _Pairs(first, second, segment, target_ids, target_starts, col_ids, col_starts)
-
-
 @dataclass(frozen=True)
 class BatchSolution:
     """Solutions of F frames.
@@ -174,7 +91,7 @@ class BatchSolution:
 
 
 def solve_dual(
-    rows: DenseRows | PatternRows,
+    rows: DenseRows,
     b: np.ndarray,
     weights: np.ndarray,
     linear: np.ndarray,
@@ -383,19 +300,21 @@ def _without_idle(rows, used, b, weights, linear, lo, hi, rho, start) -> BatchSo
     return BatchSolution(x, part.multipliers, part.certified, part.iterations)
 
 
-__all__ = ["BatchSolution", "DenseRows", "PatternRows", "solve_dual"]
+__all__ = ["BatchSolution", "DenseRows", "solve_dual"]
 
 
-DENSE_UP_TO = 20_000  # m × n entries per frame below which a sparse problem's rows go dense
+DENSE_UP_TO = 20_000  # m × n entries per frame up to which the exact solver answers
 
 
-def rows_of(qp, pattern) -> DenseRows | PatternRows:
-    """The rows of precomputed :class:`~ergocli.solver.problem.FrameData` (dense when small:
-    the dual's products are then plain batched matrix products)."""
+def rows_of(qp, pattern) -> DenseRows | None:
+    """The rows of precomputed :class:`~ergocli.solver.problem.FrameData` for the exact
+    solver, dense (its products are then batched matrix products); None for problems beyond
+    :data:`DENSE_UP_TO` (PIQP's sparse solver answers those: on the 60-DOF, 1040-segment
+    synthetic model the dual's m × m curvature over the sparse pattern costs twice PIQP)."""
     if pattern is None:
         return DenseRows(qp.A)
     if pattern.shape[0] * pattern.shape[1] > DENSE_UP_TO:
-        return PatternRows(pattern, qp.A_nz)
+        return None
     A = np.zeros((len(qp.A_nz), *pattern.shape))
     A[:, pattern.rows, pattern.cols] = qp.A_nz
     return DenseRows(A)
@@ -419,7 +338,7 @@ class StaticFrames:
 
 
 def solve_static_frames(
-    rows: DenseRows | PatternRows,
+    rows: DenseRows,
     b: np.ndarray,
     weights: np.ndarray,
     linear: np.ndarray,

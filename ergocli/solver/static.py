@@ -73,15 +73,17 @@ def solve_exact(template: ProblemTemplate, known_feasible: bool | None = None):
     """
     import time
 
-    from ergocli.solver.batch import DenseRows, PatternRows, solve_static_frames
+    from ergocli.solver.batch import DENSE_UP_TO, DenseRows, solve_static_frames
 
     t0 = time.perf_counter()
     t = template
     n, m = t.n_segments, t.n_free
     if t.pattern is None:
         rows = DenseRows(np.ascontiguousarray(t.A[None, :, :n]))
+    elif m * n <= DENSE_UP_TO:
+        rows = DenseRows(t.pattern.dense(t.A_nz)[None])
     else:
-        rows = PatternRows(t.pattern, t.A_nz[None])
+        return None  # beyond the exact solver's size (see batch.rows_of)
     known = None if known_feasible is None else np.array([int(known_feasible)])
     out = solve_static_frames(
         rows, t.b[None], 0.5 * t.p_diag[None, :n], t.c[None, :n], t.x_l[:n], t.x_u[:n],

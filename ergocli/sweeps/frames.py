@@ -141,21 +141,29 @@ def solve_block(scenario: Scenario, frames: FrameSet) -> FrameArrays:
     n, m = template.n_segments, template.n_free
     # one posture: only the required torques change
     b = (tau - qp.passive_torque[0]) / qp.row_scale[0] if same_posture else qp.b
-    exact = solve_static_frames(
-        rows_of(qp, template.pattern), b, qp.weights, qp.linear, template.x_l[:n],
-        template.x_u[:n], qp.row_scale, float(template.c[n]) if m else 1.0, codes,
-    )  # fmt: skip
-    out_x, optimal, iterations = exact.x, exact.optimal, exact.iterations
-    left = np.flatnonzero(~exact.certified)
-    if len(left):  # frames the exact solver did not settle: PIQP, one at a time
+    rows = rows_of(qp, template.pattern)
+    if rows is None:  # beyond the exact solver's size: PIQP for every frame
+        out_x = np.empty((n_frames, template.size))
+        optimal = np.empty(n_frames, dtype=bool)
+        iterations = np.empty(n_frames, dtype=np.int64)
+        left = np.arange(n_frames)
+    else:
+        exact = solve_static_frames(
+            rows, b, qp.weights, qp.linear, template.x_l[:n], template.x_u[:n], qp.row_scale,
+            float(template.c[n]) if m else 1.0, codes,
+        )  # fmt: skip
+        out_x, optimal, iterations = exact.x, exact.optimal, exact.iterations
+        left = np.flatnonzero(~exact.certified)
+    if len(left):  # frames the exact solver did not settle: PIQP, setup once, then update
         solver = PiqpSolver(template)
-        for f in left:
-            template.load(qp, 0 if same_posture else f, c)
+        for k, f in enumerate(left):
+            if not same_posture or k == 0:
+                template.load(qp, 0 if same_posture else f, c)
             if same_posture:
                 template.set_rhs(tau[f], qp.passive_torque[0])
             known = None if codes[f] == UNKNOWN else bool(codes[f] == KNOWN_FEASIBLE)
-            solver.invalidate()
-            x, status, _, iters = solve_frame(solver, known, exact=False)
+            rhs_only = same_posture and k > 0  # one posture: only b changed since
+            x, status, _, iters = solve_frame(solver, known, rhs_only=rhs_only, exact=False)
             out_x[f] = x
             optimal[f] = status == "optimal"
             iterations[f] = iters
