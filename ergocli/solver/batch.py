@@ -50,7 +50,10 @@ class DenseRows:
         self.At = np.ascontiguousarray(np.swapaxes(A, 1, 2)) if At is None else At
 
     def take(self, rows: np.ndarray) -> DenseRows:
-        return self if self.A.shape[0] == 1 else DenseRows(self.A[rows], self.At[rows])
+        """The rows of frames ``rows`` (indices into this block's frames)."""
+        if self.A.shape[0] == 1 or len(rows) == self.A.shape[0]:  # one for all, or all
+            return self
+        return DenseRows(self.A[rows], self.At[rows])
 
     def absolute(self) -> DenseRows:
         return DenseRows(np.abs(self.A), np.abs(self.At))
@@ -196,7 +199,7 @@ def solve_dual(
         return np.where(start > 0, np.minimum(t, t_max), 0.0)
 
     todo = np.arange(n_frames)
-    sub = rows.take(todo)
+    sub = rows  # the rows of the frames in ``todo``, kept in step with it
     a, u, value, g = evaluate(sub, lam, todo)
     alpha[:], grad[:] = a, g
     for _ in range(MAX_NEWTON + 1):
@@ -216,7 +219,7 @@ def solve_dual(
             break
         todo, lam_t, held, open_g = todo[keep], lam_t[keep], held[keep], open_g[keep]
         a, u, value = a[keep], u[keep], value[keep]
-        sub = rows.take(todo)
+        sub = sub.take(np.flatnonzero(keep))
         # a row all of whose segments are already pinned at the bound that helps it cannot
         # be met: the dual rises linearly along its multiplier up to the penalty, so it goes
         # there in one move (the activations, and every gradient, stay as they are)
@@ -250,7 +253,7 @@ def solve_dual(
         past = (slope < 0.0) | (slope > 0.1 * np.einsum("fm,fm->f", step, open_g))
         if past.any():
             k = np.flatnonzero(past)
-            sub_k = rows.take(todo[k])
+            sub_k = sub.take(k)
             t = ray_maximum(sub_k, step[k], u_before[k], open_g[k], lam_t[k], todo[k])
             # no ascent along the step (round-off) where one was needed: left to PIQP
             stuck = np.zeros(len(todo), dtype=bool)
@@ -263,7 +266,9 @@ def solve_dual(
         lam_t = full
         lam[todo] = lam_t
         alpha[todo], grad[todo] = a, g
-        todo, a, u, value, g = (v[~stuck] for v in (todo, a, u, value, g))
+        if stuck.any():
+            todo, a, u, value, g = (v[~stuck] for v in (todo, a, u, value, g))
+            sub = sub.take(np.flatnonzero(~stuck))
     x = np.zeros((n_frames, n + 2 * m))
     x[:, :n] = alpha
     at_up = (lam >= rho) & (grad > 0)
