@@ -10,6 +10,9 @@ import sys
 
 def main() -> None:
     """Load the command line and run it."""
+    # Our schemas use no pydantic plugin: looking for one reads the metadata of every
+    # installed distribution (~10 ms of every command). A value set by the user is kept.
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     try:
         from ergocli.cli import run
     except KeyboardInterrupt:

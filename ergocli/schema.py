@@ -68,7 +68,10 @@ class Strict(BaseModel):
     """Base of every schema object: unknown keys are errors, objects are frozen, and names
     (every text field but :data:`FREE_TEXT_FIELDS`) hold no control characters."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # defer_build: a class's validator is built on its first use, not at import. A command
+    # validates a scenario and a model (their nested classes are built inside those two), so
+    # the classes of features it does not read cost nothing at start-up.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
 
     @field_validator("*", mode="after")
     @classmethod

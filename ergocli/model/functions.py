@@ -193,7 +193,8 @@ Function = Annotated[
     ConstantFunction | LinearFunction | PolynomialFunction | SplineFunction | MultiplierFunction,
     Field(discriminator="type"),
 ]
-MultiplierFunction.model_rebuild()
+# MultiplierFunction's ``function: Function`` is resolved when its validator is first built
+# (schema classes defer their build, see ergocli.schema.Strict): no eager model_rebuild here.
 
 
 class MultivariatePolynomialFunction(Strict):

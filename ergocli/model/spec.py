@@ -44,6 +44,10 @@ _DEFAULT_AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 # texts); ten times shorter is a unit slip, and L / l_opt would overflow the Hill curves.
 MIN_FIBER_LENGTH_M = 1e-4
 
+# Defaults that are schema objects are written ``Cls.model_construct()``: the all-defaults
+# object, equal to ``Cls()`` (tests/test_startup.py checks it), without building Cls's
+# validator when this module is imported (schema classes defer their build: ergocli.schema).
+
 
 class Placement(Strict):
     """A rigid placement: translation [m] and XYZ intrinsic Euler rotation [rad]."""
@@ -127,7 +131,7 @@ class TransformAxisSpec(Strict):
     type: Literal["rotation", "translation"]
     axis: Vec3
     coordinate: str | None = None
-    function: Function = LinearFunction()
+    function: Function = LinearFunction.model_construct()
 
     @field_validator("axis")
     @classmethod
@@ -249,9 +253,9 @@ class BodySpec(Strict):
 
     name: str = Field(min_length=1)
     parent: str = Field(min_length=1)
-    joint: JointSpec = JointSpec()
-    placement: Placement = Placement()
-    child_placement: Placement = Placement()
+    joint: JointSpec = JointSpec.model_construct()
+    placement: Placement = Placement.model_construct()
+    child_placement: Placement = Placement.model_construct()
     mass: Mass = 0.0
     com: Position = (0.0, 0.0, 0.0)
     inertia: list[float] = [0.0, 0.0, 0.0]
@@ -500,10 +504,10 @@ class SegmentSpec(Strict):
     tendon_slack_length: Length | None = None
     pennation: Angle = 0.0
     min_activation: Fraction | None = None
-    active_force_length: ActiveCurve = GaussianActiveCurve()
-    passive_force_length: PassiveCurve = ExponentialPassiveCurve()
+    active_force_length: ActiveCurve = GaussianActiveCurve.model_construct()
+    passive_force_length: PassiveCurve = ExponentialPassiveCurve.model_construct()
     # force-velocity: only motions (``ergo motion``, ``ergo perturb``) use it
-    force_velocity: ForceVelocityCurve = ThelenForceVelocity()
+    force_velocity: ForceVelocityCurve = ThelenForceVelocity.model_construct()
     source: str | None = None
 
     @model_validator(mode="after")

@@ -299,9 +299,11 @@ def _resolve(spec: ScenarioSpec, model: MusculoskeletalModel, source: str | None
     else:
         c[:] = spec.cocontraction
     _check_lengths(model, q)
-    from ergocli.contacts import resolve_contacts
+    contacts = None
+    if _has_contacts(spec, model):  # importing ergocli.contacts costs ~20 ms of start-up
+        from ergocli.contacts import resolve_contacts
 
-    contacts = resolve_contacts(spec, model)
+        contacts = resolve_contacts(spec, model)
     if contacts is not None and contacts.constraints:  # closed chains: assemble the posture
         from ergocli.contacts.assembly import assemble
 
@@ -320,6 +322,15 @@ def _resolve(spec: ScenarioSpec, model: MusculoskeletalModel, source: str | None
         contacts=contacts,
         reactions=_reactions(spec, model),
     )
+
+
+def _has_contacts(spec: ScenarioSpec, model: MusculoskeletalModel) -> bool:
+    """Whether the scenario or its model has supports, objects, constraints or stability
+    cones (else :func:`ergocli.contacts.resolve_contacts` returns None)."""
+    return bool(
+        spec.supports or spec.objects or spec.constraints or spec.stability
+        or model.spec.constraints
+    )  # fmt: skip
 
 
 def _reactions(spec: ScenarioSpec, model: MusculoskeletalModel):

@@ -1,0 +1,56 @@
+"""Start-up stays light: what ``ergo --help`` and ``ergo solve`` import, and the schema defaults
+written so that importing the schema builds no validator (timings are in bench/, not here)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from ergocli.model import functions, spec
+
+
+@pytest.mark.parametrize(
+    "cls",
+    [
+        functions.LinearFunction,
+        spec.JointSpec,
+        spec.Placement,
+        spec.GaussianActiveCurve,
+        spec.ExponentialPassiveCurve,
+        spec.ThelenForceVelocity,
+    ],
+)
+def test_constructed_default_equals_validated_default(cls):
+    # the class defaults are written Cls.model_construct() (no validator built at import):
+    # they must be the very object validation of an empty mapping gives
+    built = cls.model_construct()
+    validated = cls.model_validate({})
+    assert built == validated
+    assert built.model_dump() == validated.model_dump()
+    assert built.model_fields_set == validated.model_fields_set == set()
+
+
+def _modules_after(code: str) -> set[str]:
+    out = subprocess.run(
+        [sys.executable, "-c", f"import sys\n{code}\nprint('\\n'.join(sys.modules))"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    return set(out.stdout.split())
+
+
+def test_help_imports_no_numerics():
+    mods = _modules_after("import ergocli.cli")
+    for heavy in ("numpy", "pinocchio", "piqp", "scipy", "matplotlib", "ergocli.model.spec"):
+        assert heavy not in mods, heavy
+
+
+def test_solve_imports_only_what_it_uses():
+    # a scenario without supports, objects or constraints does not load the contact machinery
+    mods = _modules_after(
+        "from ergocli.scenario import load_scenario\nload_scenario('elbow_flexion')"
+    )
+    assert "ergocli.model.spec" in mods  # the check sees the loader's imports
+    for unused in ("ergocli.contacts", "scipy", "matplotlib", "ergocli.dynamics", "ergocli.osim"):
+        assert unused not in mods, unused
