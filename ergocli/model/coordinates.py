@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ergocli.model.functions import Function
+from ergocli.model.functions import ConstantFunction, Function, LinearFunction
 
 
 @dataclass(frozen=True)
@@ -164,10 +164,8 @@ class CoordinateMap:
                     values[f, d] = v
                     rates[f, d] = grad @ rates[f, list(s)]
                 continue
-            for f in range(n_frames):
-                v, slope = fn.value_slope(float(values[f, s]))
-                values[f, d] = v
-                rates[f, d] = slope * rates[f, s]
+            values[:, d], slope = _values_slopes(fn, values[:, s])
+            rates[:, d] = slope[:, None] * rates[:, s]
         pin_q = np.zeros((n_frames, self.nq))
         speed = np.zeros((n_frames, self.nq, self.n))
         pin_q[:, self._direct_pin] = values[:, self._direct_all]
@@ -179,11 +177,21 @@ class CoordinateMap:
                     pin_q[f, k] = v
                     speed[f, k] = grad @ rates[f, list(c)]
                 continue
-            for f in range(n_frames):
-                v, slope = fn.value_slope(float(values[f, c]))
-                pin_q[f, k] = v
-                speed[f, k] = slope * rates[f, c]
+            pin_q[:, k], slope = _values_slopes(fn, values[:, c])
+            speed[:, k] = slope[:, None] * rates[:, c]
         return FrameCoordinates(values, pin_q, rates, speed)
+
+
+def _values_slopes(fn: Function, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Values and slopes of ``fn`` at every frame's ``x`` (F,). Linear and constant functions
+    are evaluated as arrays with the operations of their ``value_slope`` (so the same numbers);
+    any other function once per frame."""
+    if type(fn) is LinearFunction:
+        return fn.slope * x + fn.intercept, np.full(len(x), float(fn.slope))
+    if type(fn) is ConstantFunction:
+        return np.full(len(x), float(fn.value)), np.zeros(len(x))
+    out = np.array([fn.value_slope(float(v)) for v in x], dtype=float).reshape(len(x), 2)
+    return out[:, 0], out[:, 1]
 
 
 def _sources(s: int | tuple[int, ...]) -> tuple[int, ...]:

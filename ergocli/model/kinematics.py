@@ -94,26 +94,23 @@ def kinematics_batch(
     mapped = coords.evaluate(qs) if coords is not None and not coords.identity else None
     pin_qs = qs if mapped is None else mapped.pin_q
     nv = qs.shape[1] if mapped is not None else model.nv
-    rot = np.empty((n_frames, nj, 3, 3))
-    trans = np.empty((n_frames, nj, 3))
+    placements = np.empty((n_frames, nj, 4, 4))
     jac = np.empty((n_frames, 6, model.nv))
     grav = np.empty((n_frames, nv)) if gravity else None
-    zero = np.zeros(model.nv)
     to_coords = coordinate_map(model)
     for f, q in enumerate(pin_qs):
-        speed = None if mapped is None else mapped.speed_map[f]
-        if gravity:
-            g = pin.rnea(model, data, q, zero, zero)
-            grav[f] = g if speed is None else g @ speed
+        if gravity:  # RNEA at v = a = 0, the same operations without the zero terms
+            g = pin.computeGeneralizedGravity(model, data, q)
+            grav[f] = g if mapped is None else g @ mapped.speed_map[f]
         pin.computeJointJacobians(model, data, q)  # also places every joint (oMi)
         if to_coords is None:
-            jac[f] = np.reshape(data.J, (6, -1))  # eigenpy returns a 6-vector when nv = 1
+            jac[f] = data.J.reshape(6, -1)  # eigenpy returns a 6-vector when nv = 1
         else:  # mimic joints: one Jacobian column per joint, mapped to their carriers
-            jac[f] = np.reshape(data.J, (6, -1)) @ to_coords
-        for j in range(nj):
-            m = data.oMi[j]
-            rot[f, j] = m.rotation
-            trans[f, j] = m.translation
+            jac[f] = data.J.reshape(6, -1) @ to_coords
+        # one list of the joints' 4x4 placements: far fewer Python steps than per attribute
+        placements[f] = [m.homogeneous for m in data.oMi.tolist()]
+    rot = np.ascontiguousarray(placements[:, :, :3, :3])
+    trans = np.ascontiguousarray(placements[:, :, :3, 3])
     if mapped is None:
         return KinematicsBatch(rot, trans, jac, grav, qs, qs)
     return KinematicsBatch(rot, trans, jac, grav, qs, mapped.values, mapped.rates, mapped.speed_map)
