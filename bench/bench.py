@@ -116,12 +116,18 @@ def versus_opensim(
 
 
 def cold_start(args: list[str], repeats: int = 5) -> float:
-    """Median wall time [s] of a fresh ``ergo`` process."""
+    """Median wall time [s] of a fresh ``ergo`` process, with the byte-code cache in place as
+    an installed package has it (one run first without PYTHONDONTWRITEBYTECODE, which some
+    environments set: without the cache every module is compiled again in every process)."""
+    import os
+
     ergo = Path(sys.executable).parent / "ergo"
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([str(ergo), *args], cwd=ROOT, check=False, capture_output=True, env=env)
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        subprocess.run([str(ergo), *args], cwd=ROOT, check=False, capture_output=True)
+        subprocess.run([str(ergo), *args], cwd=ROOT, check=False, capture_output=True, env=env)
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
 
