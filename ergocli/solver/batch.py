@@ -220,21 +220,28 @@ def solve_dual(
         todo, lam_t, held, open_g = todo[keep], lam_t[keep], held[keep], open_g[keep]
         a, u, value = a[keep], u[keep], value[keep]
         sub = sub.take(np.flatnonzero(keep))
-        # a row all of whose segments are already pinned at the bound that helps it cannot
-        # be met: the dual rises linearly along its multiplier up to the penalty, so it goes
-        # there in one move (the activations, and every gradient, stay as they are)
-        up, down = (u >= hi) | ~acts[todo], (u <= lo) | ~acts[todo]
-        rising, falling = open_g > CERTIFIED, open_g < -CERTIFIED
-        jump = (rising & ~sub.blocked(up, down)) | (falling & ~sub.blocked(down, up))
-        if jump.any():
-            lam_t = np.where(jump, np.where(rising, rho, -rho), lam_t)
-            lam[todo] = lam_t
-            a, u, value, g_new = evaluate(sub, lam_t, todo)
-            held = held | jump
-            open_g = np.where(held, 0.0, g_new)
         u_before = u
         inside = (u > lo) & (u < hi) & acts[todo]
         curvature = sub.curvature(np.where(inside, inv2w[todo], 0.0))
+        # a row all of whose segments are already pinned at the bound that helps it cannot
+        # be met: the dual rises linearly along its multiplier up to the penalty, so it goes
+        # there in one move (the activations, the gradient and the curvature stay as they
+        # are). Only rows with no segment inside their bounds can be such rows.
+        flat = (np.einsum("fkk->fk", curvature) <= 0.0) & (np.abs(open_g) > CERTIFIED)
+        if flat.any():
+            k = np.flatnonzero(flat.any(axis=1))
+            sub_k, u_k, g_k = sub.take(k), u[k], open_g[k]
+            up, down = (u_k >= hi) | ~acts[todo[k]], (u_k <= lo) | ~acts[todo[k]]
+            rising, falling = flat[k] & (g_k > 0), flat[k] & (g_k < 0)
+            jump = (rising & ~sub_k.blocked(up, down)) | (falling & ~sub_k.blocked(down, up))
+            if jump.any():
+                lam_t[k] = np.where(jump, np.where(rising, rho, -rho), lam_t[k])
+                lam[todo] = lam_t
+                _, u_new, _, _ = evaluate(sub_k, lam_t[k], todo[k])
+                u[k] = u_new
+                u_before = u
+                held[k] |= jump
+                open_g = np.where(held, 0.0, open_g)
         at_bound = (lam_t >= rho) | (lam_t <= -rho)
         for _k in range(m + 1):  # rows at the box that the step would push out stay put
             free = ~held
