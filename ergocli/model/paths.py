@@ -181,6 +181,7 @@ class MusclePaths:
             [i for i in range(self.n_segments) if i not in taken], dtype=np.intp
         )
         self._nv = support.shape[1] if pin_pattern is None else pin_pattern.shape[1]
+        self._stacks = _stacks(self.variable)
 
     @property
     def has_variable(self) -> bool:
@@ -209,9 +210,9 @@ class MusclePaths:
     def geometry(self, kin: KinematicsBatch, nv: int) -> PathGeometry:
         """Lengths and moment arms from precomputed kinematics (F frames).
 
-        The straight segments are one numpy pass over all frames; each variable segment is
-        evaluated for all frames at once (:mod:`ergocli.model.variable_batch`) and written
-        into the same arrays.
+        The straight segments are one numpy pass over all frames; the variable segments are
+        evaluated for all frames at once, those of one structure together
+        (:class:`ergocli.model.variable_batch.PathStack`), and written into the same arrays.
         """
         straight = self.straight.geometry(kin, kin.jac.shape[2])
         if kin.speed_map is not None:
@@ -225,10 +226,12 @@ class MusclePaths:
         arms = np.zeros((n_frames, nv, self.n_segments))
         lengths[:, self._straight_index] = straight.lengths_m
         arms[:, :, self._straight_index] = straight.moment_arms_m
-        for i, path in self.variable:
-            lengths[:, i], arms[:, :, i] = path.evaluate_batch(
+        for columns, stack in self._stacks:
+            seg_lengths, seg_arms = stack.evaluate(
                 kin.rot, kin.trans, kin.jac, kin.coords, kin.rates, kin.speed_map
             )
+            lengths[:, columns] = seg_lengths.T
+            arms[:, :, columns] = seg_arms.transpose(1, 2, 0)
         return PathGeometry(lengths, arms)
 
     def geometry_reference(self, kin: KinematicsBatch, nv: int) -> PathGeometry:
@@ -249,3 +252,18 @@ class MusclePaths:
             for i, path in self.variable:
                 lengths[f, i], arms[f, :, i] = path.evaluate(rot, trans, jac, q, rates, speed)
         return PathGeometry(lengths, arms)
+
+
+def _stacks(variable: list[tuple[int, VariablePath]]) -> list[tuple[np.ndarray, object]]:
+    """The variable segments stacked by structure: (segment indices, PathStack) each."""
+    if not variable:
+        return []
+    from ergocli.model.variable_batch import PathStack, structure_key
+
+    by_key: dict[tuple, list[tuple[int, VariablePath]]] = {}
+    for i, path in variable:
+        by_key.setdefault(structure_key(path), []).append((i, path))
+    return [
+        (np.array([i for i, _ in members], dtype=np.intp), PathStack([p for _, p in members]))
+        for members in by_key.values()
+    ]

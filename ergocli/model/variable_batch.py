@@ -1,12 +1,21 @@
-"""A variable segment's path at F postures at once: :meth:`VariablePath.evaluate` as array code.
+"""Variable segments' paths at F postures at once: :meth:`VariablePath.evaluate` as array code.
 
 The scalar route (:mod:`ergocli.model.variable_paths`) builds each frame's path as a list of
-entries and wraps it surface by surface. Here the frames whose current path has the same shape
-(the same path points and contact points, in the same order) form a group, and every step is
-done for the whole group at once: the positions are (G, L, 3) arrays, each wrap surface wraps
-the group's pieces in one call (:meth:`WrapSurface.wrap_batch`), and the choice among pieces,
-the multi-wrap passes, their convergence test and OpenSim's cached contact positions
-(:class:`variable_paths._Seen`) become masks that split a group where its frames part ways.
+entries and wraps it surface by surface. Here segments of the same structure (the same number
+of path points, conditional ones at the same places, the same kinds of wrap surface over the
+same point ranges, see :func:`structure_key`) form a :class:`PathStack`, and every (segment,
+frame) pair is one row of the evaluation: the per-segment constants (bodies, local points,
+surface frames and sizes) are arrays over the stack made once per model, so a block of F
+frames of S segments costs the numpy calls of one segment on S x F rows.
+
+The rows whose current path has the same shape (the same path points and contact points, in
+the same order) form a group, and every step is done for the whole group at once: the
+positions are (G, L, 3) arrays, each wrap surface wraps the group's pieces in one call (array
+code for cylinders and spheres, their sizes per row), and the choice among pieces, the
+multi-wrap passes, their convergence test and OpenSim's cached contact positions
+(:class:`variable_paths._Seen`) become masks that split a group where its rows part ways.
+A unit tension's wrench is summed per body slot (each path point, each wrap surface) and the
+moment arms of all rows come from one product with the frames' Jacobians at the end.
 The answers equal the scalar route's to round-off (``tests/test_fast_paths.py``: within
 1e-12 m over random postures for every wrap type); that route stays the reference.
 """
@@ -18,8 +27,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ergocli.model.wrapping import WrapStatus
-from ergocli.model.wrapping.cylinder_batch import _cross, _dot
+from ergocli.model.wrapping import WrapCylinder, WrapSphere, WrapStatus
+from ergocli.model.wrapping.cylinder_batch import _cross, _dot, wrap_cylinder_rows
+from ergocli.model.wrapping.sphere_batch import wrap_sphere_rows
+from ergocli.model.wrapping.surface import WrapBatch
 
 # one entry of a path's shape: (path point index or -1, wrap index or -1, second contact)
 Key = tuple[int, int, bool]
@@ -31,11 +42,124 @@ NO_WRAP, INSIDE, MANDATORY = (
 )
 
 
+def _surface_key(surface) -> tuple:
+    """Surfaces with equal keys wrap in one array call with their sizes per row."""
+    if type(surface) is WrapCylinder:
+        return ("cylinder", surface.quadrant, surface.tangency)
+    if type(surface) is WrapSphere:
+        return ("sphere", surface.quadrant)
+    return (type(surface).__name__, surface.quadrant)  # each row by its own surface
+
+
+def structure_key(path) -> tuple:
+    """A key equal for segments that can be stacked in one :class:`PathStack`: the same
+    number of path points, conditional points at the same indices, wraps of the same kinds
+    over the same ranges with the same method (and wraps on one object at the same places),
+    the same multi-wrap measurement. A segment with a moving point is stacked alone."""
+    if any(p.moving is not None for p in path.points):
+        return ("alone", id(path))
+    names = [w.name for w in path.wraps]
+    wraps = tuple(
+        (_surface_key(w.surface), w.first, w.last, w.method, names.index(w.name))
+        for w in path.wraps
+    )
+    return (
+        len(path.points),
+        tuple(p.active is not None for p in path.points),
+        wraps,
+        bool(path.opensim_multi_wrap) and len(path.wraps) > 1,
+        bool(path.opensim_multi_wrap),
+    )
+
+
+@dataclass(frozen=True)
+class _RowSurface:
+    """A cylinder's or sphere's parameters, one value per row (for the array wraps)."""
+
+    radius: np.ndarray
+    length: np.ndarray | None
+    axis: int
+    sign: int
+    tangency: str | None
+
+    @property
+    def constrained(self) -> bool:
+        return self.sign != 0
+
+
+class PathStack:
+    """S variable segments of one structure (:func:`structure_key`), evaluated together.
+
+    Args:
+        paths: The segments' :class:`VariablePath` objects (all with the same key).
+    """
+
+    def __init__(self, paths: list) -> None:
+        self.paths = list(paths)
+        p0 = self.paths[0]
+        self.n_points, self.n_wraps = len(p0.points), len(p0.wraps)
+        self.support = p0._support
+        self.point_joint = np.array([[p.joint for p in s.points] for s in self.paths], np.intp)
+        self.point_local = np.array(
+            [[p.local for p in s.points] for s in self.paths], dtype=float
+        ).reshape(len(self.paths), self.n_points, 3)
+        self.active = []  # per point: None or (coordinate (S,), lower (S,), upper (S,))
+        for i, p in enumerate(p0.points):
+            if p.active is None:
+                self.active.append(None)
+                continue
+            cols = np.array([s.points[i].active[0] for s in self.paths], np.intp)
+            lo = np.array([s.points[i].active[1] for s in self.paths], float)
+            hi = np.array([s.points[i].active[2] for s in self.paths], float)
+            self.active.append((cols, lo, hi))
+        self.moving = [p.moving is not None for p in p0.points]
+        w_shape = (len(self.paths), self.n_wraps)
+        self.wrap_joint = np.array([[w.joint for w in s.wraps] for s in self.paths], np.intp)
+        self.wrap_joint = self.wrap_joint.reshape(w_shape)
+        self.wrap_rotation = np.array(
+            [[w.rotation for w in s.wraps] for s in self.paths], dtype=float
+        ).reshape(*w_shape, 3, 3)
+        self.wrap_translation = np.array(
+            [[w.translation for w in s.wraps] for s in self.paths], dtype=float
+        ).reshape(*w_shape, 3)
+        self.first = [w.first for w in p0.wraps]
+        self.last = [w.last for w in p0.wraps]
+        self.method = [w.method for w in p0.wraps]
+        names = [w.name for w in p0.wraps]
+        self.obj = [names.index(n) for n in names]  # wraps on one object share its index
+        self.multi = bool(p0.opensim_multi_wrap)
+        self.stale = self.multi and self.n_wraps > 1
+        self.row_surfaces = [self._row_surface(k) for k in range(self.n_wraps)]
+        slot_joint = np.concatenate((self.point_joint, self.wrap_joint), axis=1)  # (S, P + W)
+        self.slot_support = self.support[slot_joint].astype(float)  # (S, P + W, nv_pin)
+        self.mask = np.array([s._mask for s in self.paths])  # (S, nv)
+
+    def _row_surface(self, k: int) -> _RowSurface | None:
+        s0 = self.paths[0].wraps[k].surface
+        if type(s0) is WrapCylinder:
+            radius = np.array([s.wraps[k].surface.radius for s in self.paths])
+            length = np.array([s.wraps[k].surface.length for s in self.paths])
+            return _RowSurface(radius, length, s0.axis, s0.sign, s0.tangency)
+        if type(s0) is WrapSphere:
+            radius = np.array([s.wraps[k].surface.radius for s in self.paths])
+            return _RowSurface(radius, None, s0.axis, s0.sign, None)
+        return None
+
+    def evaluate(self, rot, trans, jac, coords, rates=None, speed=None):
+        """Lengths (S, F) [m] and moment-arm columns (S, F, nv) of the stack's segments at F
+        postures (the arguments of :func:`evaluate_batch`)."""
+        batch = _Batch(self, rot, trans, coords)
+        pos, dpos, active = batch.points()
+        for g in batch.wrapped_groups(batch.initial_groups(pos, active)):
+            batch.finish(g, dpos)
+        return batch.results(jac, rates, speed)
+
+
 @dataclass
 class _Group:
-    """Frames ``idx`` whose current paths have the shape ``keys``."""
+    """Rows ``idx`` (row = segment * F + frame) whose current paths have the shape ``keys``."""
 
-    idx: np.ndarray  # (G,) frame indices
+    idx: np.ndarray  # (G,) row indices, increasing
     keys: list[Key]
     pos: np.ndarray  # (G, L, 3) world positions [m]
     order: tuple[int, ...]  # the order the wraps are applied in
@@ -57,44 +181,60 @@ class _Group:
 
 
 class _Batch:
-    """The evaluation of one VariablePath at F postures."""
+    """The evaluation of one PathStack at F postures: S x F rows."""
 
-    def __init__(self, path, rot, trans, coords) -> None:
-        self.path = path
+    def __init__(self, stack: PathStack, rot, trans, coords) -> None:
+        self.stack = stack
         self.rot, self.trans, self.coords = rot, trans, coords
-        n_frames = len(rot)
-        n_w = len(path.wraps)
-        self.stale = path.opensim_multi_wrap and n_w > 1
-        self.seen_pos = np.zeros((n_frames, n_w, 2, 3))
-        self.seen_set = np.zeros((n_frames, n_w, 2), dtype=bool)
-        self.arcs = np.zeros((n_frames, n_w))
-        names = [w.name for w in path.wraps]
-        self._obj = lambda e: None if e[1] < 0 else names[e[1]]
+        self.n_frames = n_frames = len(rot)
+        n_seg, n_w = len(stack.paths), stack.n_wraps
+        n = n_seg * n_frames
+        self.seg = np.repeat(np.arange(n_seg), n_frames)  # each row's segment in the stack
+        self.frame = np.tile(np.arange(n_frames), n_seg)  # ... and frame
+        self.stale = stack.stale
+        self.seen_pos = np.zeros((n, n_w, 2, 3)) if self.stale else None
+        self.seen_set = np.zeros((n, n_w, 2), dtype=bool) if self.stale else None
+        self.arcs = np.zeros((n, n_w))
+        self.lengths = np.zeros(n)
+        self.wrench = np.zeros((n, stack.n_points + n_w, 6))  # per body slot, at the origin
+        self.work = np.zeros((n, stack.n_points)) if any(stack.moving) else None
+        self._frames: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _same_surface(self, a: Key, b: Key) -> bool:
+        obj = self.stack.obj
+        return a[1] >= 0 and b[1] >= 0 and obj[a[1]] == obj[b[1]]
 
     # ------------------------------------------------------------------ current path
-    def points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """World positions (F, P, 3) of every path point, their velocities per unit rate of
-        a moving point's coordinate (F, P, 3), and which are active (F, P)."""
+    def points(self) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+        """World positions (N, P, 3) of every path point, their velocities per unit rate of
+        a moving point's coordinate (N, P, 3) or None, and which are active (N, P) or None
+        (all)."""
         from ergocli.model.variable_paths import CONDITIONAL_TOLERANCE
 
-        q = self.coords
-        n_frames, pts = len(q), self.path.points
-        pos = np.empty((n_frames, len(pts), 3))
-        dpos = np.zeros((n_frames, len(pts), 3))
-        active = np.ones((n_frames, len(pts)), dtype=bool)
-        for i, p in enumerate(pts):
-            R, t = self.rot[:, p.joint], self.trans[:, p.joint]
-            if p.active is not None:
-                c, lo, hi = p.active
-                active[:, i] = (lo - CONDITIONAL_TOLERANCE <= q[:, c]) & (
-                    q[:, c] <= hi + CONDITIONAL_TOLERANCE
+        st, q = self.stack, self.coords
+        seg, frame = self.seg, self.frame
+        n = len(seg)
+        pos = np.empty((n, st.n_points, 3))
+        dpos = np.zeros((n, st.n_points, 3)) if any(st.moving) else None
+        active = None
+        if any(a is not None for a in st.active):
+            active = np.ones((n, st.n_points), dtype=bool)
+        for i in range(st.n_points):
+            joint = st.point_joint[seg, i]
+            R, t = self.rot[frame, joint], self.trans[frame, joint]
+            if st.active[i] is not None:
+                cols, lo, hi = st.active[i]
+                value = q[frame, cols[seg]]
+                active[:, i] = (lo[seg] - CONDITIONAL_TOLERANCE <= value) & (
+                    value <= hi[seg] + CONDITIONAL_TOLERANCE
                 )
-            if p.moving is None:
-                pos[:, i] = np.matmul(R, p.local) + t  # as R @ local: bit for bit
+            if not st.moving[i]:
+                pos[:, i] = _matvec(R, st.point_local[seg, i]) + t  # as R @ local: bit for bit
                 continue
+            p = st.paths[0].points[i]  # a stack with a moving point holds one segment
             c, fns, lo, hi = p.moving
-            value, slope = np.zeros((n_frames, 3)), np.zeros((n_frames, 3))
-            for f in range(n_frames):
+            value, slope = np.zeros((n, 3)), np.zeros((n, 3))
+            for f in range(n):
                 x = min(max(q[f, c], lo), hi)
                 for k, fn in enumerate(fns):
                     if fn is not None:
@@ -105,13 +245,18 @@ class _Batch:
             dpos[:, i] = _matvec(R, _matvec(p.to_joint, slope))
         return pos, dpos, active
 
-    def initial_groups(self, pos: np.ndarray, active: np.ndarray) -> list[_Group]:
-        n_w = len(self.path.wraps)
+    def initial_groups(self, pos: np.ndarray, active: np.ndarray | None) -> list[_Group]:
+        n_w = self.stack.n_wraps
+        n = len(pos)
+        if active is None:
+            keys = [(i, -1, False) for i in range(self.stack.n_points)]
+            return [_Group(np.arange(n), keys, pos, tuple(range(n_w)),
+                           np.zeros((n, n_w), dtype=np.intp), np.full(n, math.inf))]  # fmt: skip
         groups = []
-        patterns, inverse = np.unique(active, axis=0, return_inverse=True)
-        for g, pattern in enumerate(patterns):
-            rows = np.flatnonzero(inverse.reshape(-1) == g)
-            keep = np.flatnonzero(pattern)
+        code = active.astype(np.int64) @ (np.int64(1) << np.arange(active.shape[1], dtype=np.int64))
+        for value in np.unique(code):
+            rows = np.flatnonzero(code == value)
+            keep = np.flatnonzero(active[rows[0]])
             keys = [(int(i), -1, False) for i in keep]
             groups.append(_Group(rows, keys, pos[rows][:, keep], tuple(range(n_w)),
                                  np.zeros((len(rows), n_w), dtype=np.intp),
@@ -131,7 +276,7 @@ class _Batch:
         total = np.zeros(len(g.idx))
         for j in range(len(g.keys) - 1):
             a, b = g.keys[j], g.keys[j + 1]
-            if a[1] >= 0 and self._obj(a) == self._obj(b):
+            if self._same_surface(a, b):
                 total = total + self.arcs[g.idx, b[1]]
             else:
                 total = total + _dist(self.seen(g, j), self.seen(g, j + 1))
@@ -139,33 +284,84 @@ class _Batch:
 
     # ------------------------------------------------------------------ wraps
     def span(self, g: _Group, k: int) -> tuple[int, int] | None:
-        w = self.path.wraps[k]
         sources = [e[0] for e in g.keys]
-        active = [i for i in range(w.first, w.last + 1) if i in sources]
+        active = [i for i in range(self.stack.first[k], self.stack.last[k] + 1) if i in sources]
         if not active:
             return None
         return sources.index(active[0]), sources.index(active[-1])
 
-    def wrap_one(self, g: _Group, k: int, span: tuple[int, int]) -> tuple[list[_Group], np.ndarray]:
+    def surface_frame(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Wrap k's frame in world for every row: axes (N, 3, 3) and origin (N, 3) [m]."""
+        if k not in self._frames:
+            st, seg, frame = self.stack, self.seg, self.frame
+            joint = st.wrap_joint[seg, k]
+            R = self.rot[frame, joint]
+            to_world = R @ st.wrap_rotation[seg, k]
+            origin = _matvec(R, st.wrap_translation[seg, k]) + self.trans[frame, joint]
+            self._frames[k] = (to_world, origin)
+        return self._frames[k]
+
+    def wrap_rows(self, k: int, seg: np.ndarray, p1: np.ndarray, p2: np.ndarray) -> WrapBatch:
+        """Wrap k's answers for the pieces p1 -> p2 (surface frame, (M, 3)) of the rows of
+        stack segments ``seg`` (M,). Consecutive rows with the same segment and the same
+        piece bit for bit (a sweep that does not move the surface relative to the piece) are
+        wrapped once."""
+        st = self.stack
+        single = st.n_wraps == 1
+        rows = st.row_surfaces[k]
+        if rows is None:  # the scalar-backed surfaces: each segment by its own surface
+            if len(st.paths) == 1:
+                return st.paths[0].wraps[k].surface.wrap_batch(p1, p2, st.method[k], single)
+            m = len(seg)
+            status, arc = np.zeros(m, dtype=np.intp), np.zeros(m)
+            r1, r2, touched = np.zeros((m, 3)), np.zeros((m, 3)), np.zeros(m, dtype=bool)
+            for s in np.unique(seg):
+                sel = np.flatnonzero(seg == s)
+                surface = st.paths[s].wraps[k].surface
+                hit = surface.wrap_batch(p1[sel], p2[sel], st.method[k], single)
+                status[sel], r1[sel], r2[sel], arc[sel] = hit.status, hit.r1, hit.r2, hit.arc_m
+                touched[sel] = hit.wraps
+            return WrapBatch(status, r1, r2, arc, touched)
+        ends = np.concatenate((p1, p2), axis=1)
+        fresh = None
+        if len(seg) > 1:
+            bits = ends.view(np.int64)  # bit for bit: -0.0 is not 0.0 here (atan2 tells)
+            same = np.all(bits[1:] == bits[:-1], axis=1) & (seg[1:] == seg[:-1])
+            if np.any(same):
+                fresh = np.concatenate(([True], ~same))
+        if fresh is not None:
+            take = np.flatnonzero(fresh)
+            p1, p2, seg = p1[take], p2[take], seg[take]
+        surface = _RowSurface(
+            rows.radius[seg], None if rows.length is None else rows.length[seg],
+            rows.axis, rows.sign, rows.tangency,
+        )  # fmt: skip
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if rows.length is None:
+                hits = wrap_sphere_rows(surface, p1, p2)
+            else:
+                hits = wrap_cylinder_rows(surface, p1, p2, single)
+        if fresh is not None:
+            hits = hits.take(np.cumsum(fresh) - 1)
+        return hits
+
+    def wrap_one(self, g: _Group, k: int, span: tuple[int, int], i: int) -> list[_Group]:
         """Wrap surface k on the group's paths: the groups it splits into by the piece
-        wrapped, and each frame's status (as _wrap_one returns it) in the group's order."""
-        w = self.path.wraps[k]
-        R = self.rot[g.idx, w.joint]
-        to_world = R @ w.rotation
-        origin = R @ w.translation + self.trans[g.idx, w.joint]
+        wrapped, each with its rows' statuses (as _wrap_one returns them) in column i."""
+        to_world, origin = self.surface_frame(k)
+        to_world, origin = to_world[g.idx], origin[g.idx]
         n = len(g.idx)
         status = np.full(n, NO_WRAP, dtype=np.intp)
         best_at = np.full(n, -1, dtype=np.intp)
         best_change = np.full(n, math.inf)
         r1s, r2s, arcs = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n)
         done = np.zeros(n, dtype=bool)  # a mandatory wrap was found
-        single = len(self.path.wraps) == 1
         pieces = [
             j
             for j in range(span[0], span[1])
-            if not (g.keys[j][1] >= 0 and self._obj(g.keys[j]) == self._obj(g.keys[j + 1]))
+            if not self._same_surface(g.keys[j], g.keys[j + 1])
         ]  # the others are arcs already on this surface
-        if pieces:  # every piece of every frame in one call (the scalar route stops at a
+        if pieces:  # every piece of every row in one call (the scalar route stops at a
             # mandatory wrap: the pieces after it are wrapped here too, and not used)
             ends = np.array(pieces)
             # each point of the span into the surface frame once (a point ends one piece and
@@ -174,27 +370,30 @@ class _Batch:
             local = np.matmul(
                 (g.pos[:, first : span[1] + 1] - origin[:, None])[:, :, None], to_world[:, None]
             )[:, :, 0]
-            lo, hi = local[:, ends - first], local[:, ends + 1 - first]
-            hits = w.surface.wrap_batch(lo.reshape(-1, 3), hi.reshape(-1, 3), w.method, single)
-            shape = (n, len(pieces))
+            # piece-major rows, so that a segment's frames are neighbours
+            lo = local[:, ends - first].transpose(1, 0, 2).reshape(-1, 3)
+            hi = local[:, ends + 1 - first].transpose(1, 0, 2).reshape(-1, 3)
+            seg = np.tile(self.seg[g.idx], len(pieces))
+            hits = self.wrap_rows(k, seg, lo, hi)
+            shape = (len(pieces), n)
             all_status, all_wraps = hits.status.reshape(shape), hits.wraps.reshape(shape)
             all_arc = hits.arc_m.reshape(shape)
             # both contact points of every piece back into world in one product
-            contacts = np.stack((hits.r1.reshape(n, -1, 3), hits.r2.reshape(n, -1, 3)), axis=2)
-            world = np.matmul(to_world[:, None, None], contacts[..., None])[..., 0]
-            world += origin[:, None, None]
+            contacts = np.stack((hits.r1.reshape(*shape, 3), hits.r2.reshape(*shape, 3)), axis=2)
+            world = np.matmul(to_world[None, :, None], contacts[..., None])[..., 0]
+            world += origin[None, :, None]
         every = np.arange(n)
         for q, j in enumerate(pieces):
             rows = every if q == 0 else np.flatnonzero(~done)
             if len(rows) == 0:
                 break
-            status[rows] = all_status[rows, q]
-            wraps = all_wraps[rows, q]
+            status[rows] = all_status[q, rows]
+            wraps = all_wraps[q, rows]
             if not np.any(wraps):
                 continue
-            arc = all_arc[rows, q]
-            r1, r2 = world[rows, q, 0], world[rows, q, 1]
-            mandatory = wraps & (all_status[rows, q] == MANDATORY)
+            arc = all_arc[q, rows]
+            r1, r2 = world[q, rows, 0], world[q, rows, 1]
+            mandatory = wraps & (all_status[q, rows] == MANDATORY)
             pa, pb = self.seen(g, j)[rows], self.seen(g, j + 1)[rows]
             change = _dist(pa, r1) + arc + _dist(r2, pb) - _dist(pa, pb)
             take = mandatory | (wraps & (change < best_change[rows]))
@@ -203,15 +402,22 @@ class _Batch:
             best_change[sel] = np.where(mandatory[take], best_change[sel], change[take])
             done[rows[mandatory]] = True
         out = []
-        for at in np.unique(best_at):
-            rows = np.flatnonzero(best_at == at)
-            sub = g.select(rows)
+        for at in (-1, *pieces):
+            if at == -1 and len(pieces) == 0:
+                rows = every
+            else:
+                rows = np.flatnonzero(best_at == at)
+            if len(rows) == 0:
+                continue
+            sub = g if len(rows) == n else g.select(rows)
+            sub.results = sub.results.copy()
+            sub.results[:, i] = status[rows]
             if at >= 0:
                 keys = g.keys
                 sub.keys = [*keys[: at + 1], (-1, k, False), (-1, k, True), *keys[at + 1 :]]
                 contacts = np.stack((r1s[rows], r2s[rows]), axis=1)
                 sub.pos = np.concatenate((sub.pos[:, : at + 1], contacts, sub.pos[:, at + 1 :]), 1)
-                frames = g.idx[rows]
+                frames = sub.idx
                 self.arcs[frames, k] = arcs[rows]
                 if self.stale:  # OpenSim caches a contact point where it is first put
                     for second in (0, 1):
@@ -219,7 +425,7 @@ class _Batch:
                         self.seen_pos[frames[new], k, second] = contacts[new, second]
                         self.seen_set[frames[new], k, second] = True
             out.append(sub)
-        return out, status
+        return out
 
     def wrapped_groups(self, groups: list[_Group]) -> list[_Group]:
         """variable_paths.VariablePath._apply_wraps for every group."""
@@ -230,12 +436,12 @@ class _Batch:
             MULTI_WRAP_ITERATIONS,
         )
 
-        n = len(self.path.wraps)
+        n = self.stack.n_wraps
         if n == 0:
             return groups
         passes, converged = (
             (MULTI_WRAP_ITERATIONS, MULTI_WRAP_CONVERGED_M)
-            if self.path.opensim_multi_wrap
+            if self.stack.multi
             else (EXACT_ITERATIONS, EXACT_CONVERGED_M)
         )
         finished: list[_Group] = []
@@ -250,11 +456,10 @@ class _Batch:
                     if span is None:
                         finished.append(g)  # no active point in the wrap's range: stop
                         continue
-                    parts, status = self.wrap_one(g, k, span)
-                    for part in parts:
-                        part.results[:, i] = status[np.searchsorted(g.idx, part.idx)]
-                    stepped.extend(parts)
+                    stepped.extend(self.wrap_one(g, k, span, i))
                 groups = stepped
+            if n < 2:
+                return finished + groups  # one pass: no convergence test to make
             going = []
             for g in groups:
                 length = self.length(g)
@@ -281,44 +486,58 @@ class _Batch:
         return finished + groups
 
     # ------------------------------------------------------------------ results
-    def finish(self, g: _Group, dpos, jac, rates, speed, lengths, arms) -> None:
-        """Lengths and moment arms of a group's final paths into ``lengths``, ``arms``."""
-        path = self.path
-        keys, idx = g.keys, g.idx
-        length = self.length(g)
+    def finish(self, g: _Group, dpos: np.ndarray | None) -> None:
+        """A group's lengths, and the wrench of a unit tension on each body slot."""
+        st, keys, idx = self.stack, g.keys, g.idx
+        self.lengths[idx] = self.length(g)
         n, size = len(keys), len(idx)
         force = np.zeros((size, n, 3))
-        joints = [path.points[e[0]].joint if e[1] < 0 else path.wraps[e[1]].joint for e in keys]
+        seg = self.seg[idx]
+        slots = [e[0] if e[1] < 0 else st.n_points + e[1] for e in keys]
         for j in range(n - 1):
             a, b = keys[j], keys[j + 1]
-            if a[1] >= 0 and self._obj(a) == self._obj(b):
+            if self._same_surface(a, b):
                 continue
-            if joints[j] == joints[j + 1]:
-                d = g.pos[:, j + 1] - g.pos[:, j]
-            else:
-                d = self.seen(g, j + 1) - self.seen(g, j)
+            d = g.pos[:, j + 1] - g.pos[:, j]
+            if self.stale and (a[1] >= 0 or b[1] >= 0):
+                ja = st.point_joint[seg, a[0]] if a[1] < 0 else st.wrap_joint[seg, a[1]]
+                jb = st.point_joint[seg, b[0]] if b[1] < 0 else st.wrap_joint[seg, b[1]]
+                d = np.where((ja == jb)[:, None], d, self.seen(g, j + 1) - self.seen(g, j))
             norm = np.sqrt(_dot(d, d))
             u = np.where(norm[:, None] > 0.0, d / np.where(norm > 0.0, norm, 1.0)[:, None], 0.0)
             force[:, j] += u
             force[:, j + 1] -= u
-        pos = g.pos
-        wrench = np.empty((size, n, 6))  # (G, L, 6): force, then pos x force
-        wrench[:, :, :3] = force
-        wrench[:, :, 3:] = _cross(pos.reshape(-1, 3), force.reshape(-1, 3)).reshape(size, n, 3)
-        support = path._support[joints].astype(float)  # (L, nv_pin)
-        column = (np.matmul(wrench, jac[idx]) * support).sum(axis=1)
+        moment = _cross(g.pos.reshape(-1, 3), force.reshape(-1, 3)).reshape(size, n, 3)
+        for j, slot in enumerate(slots):
+            self.wrench[idx, slot, :3] += force[:, j]
+            self.wrench[idx, slot, 3:] += moment[:, j]
+            e = keys[j]
+            if e[1] < 0 and st.moving[e[0]]:
+                self.work[idx, e[0]] = _dot(force[:, j], dpos[idx, e[0]])
+
+    def results(self, jac, rates, speed) -> tuple[np.ndarray, np.ndarray]:
+        """Lengths (S, F) and moment-arm columns (S, F, nv) of every row."""
+        st = self.stack
+        n_seg, n_frames = len(st.paths), self.n_frames
+        wrench = self.wrench.reshape(n_seg, n_frames, -1, 6)
+        # generalized force of each slot's wrench through the frame's Jacobian, kept on the
+        # velocities that move the slot's body
+        column = np.matmul(wrench, jac[None])  # (S, F, slots, nv_pin)
+        column = (column * st.slot_support[:, None]).sum(axis=2)
         if speed is not None:
-            column = np.matmul(column[:, None], speed[idx])[:, 0]
-        for j, e in enumerate(keys):
-            if e[1] < 0 and path.points[e[0]].moving is not None:
-                work = np.einsum("gi,gi->g", force[:, j], dpos[idx, e[0]])
-                c = path.points[e[0]].moving[0]
+            column = np.matmul(column[:, :, None], speed[None])[:, :, 0]
+        if self.work is not None:
+            work = self.work.reshape(n_seg, n_frames, -1)
+            for i, p in enumerate(st.paths[0].points):
+                if p.moving is None:
+                    continue
+                c = p.moving[0]
                 if rates is None:
-                    column[:, c] += work
+                    column[:, :, c] += work[:, :, i]
                 else:
-                    column += work[:, None] * rates[idx, c]
-        lengths[idx] = length
-        arms[idx] = np.where(path._mask, column, 0.0)
+                    column += work[:, :, i, None] * rates[None, :, c]
+        arms = np.where(st.mask[:, None], column, 0.0)
+        return self.lengths.reshape(n_seg, n_frames), arms
 
 
 def _dist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -344,12 +563,5 @@ def evaluate_batch(path, rot, trans, jac, coords, rates=None, speed=None):
         rates: d(coords)/d(speeds), (F, n_all, nv), or None for the identity.
         speed: d(Pinocchio q)/d(speeds), (F, nv_pin, nv), or None for the identity.
     """
-    batch = _Batch(path, rot, trans, coords)
-    pos, dpos, active = batch.points()
-    groups = batch.wrapped_groups(batch.initial_groups(pos, active))
-    n_frames = len(rot)
-    lengths = np.empty(n_frames)
-    arms = np.empty((n_frames, len(path._mask)))
-    for g in groups:
-        batch.finish(g, dpos, jac, rates, speed, lengths, arms)
-    return lengths, arms
+    lengths, arms = PathStack([path]).evaluate(rot, trans, jac, coords, rates, speed)
+    return lengths[0], arms[0]

@@ -104,7 +104,7 @@ def _opensim_heights(p1, p2, r1, r2, rho1, rho2, radius, far_apex):
     axis_pt[:, 2] = mid[:, 2]
     normal = _unit(_cross(_unit(p1 - axis_pt), _unit(p2 - axis_pt)))
     out = _unit(np.stack((-normal[:, 1], normal[:, 0], np.zeros(len(p1))), axis=-1))
-    plus, minus = axis_pt + radius * out, axis_pt - radius * out
+    plus, minus = axis_pt + radius[:, None] * out, axis_pt - radius[:, None] * out
     d_plus, d_minus = _dot(mid - plus, mid - plus), _dot(mid - minus, mid - minus)
     plus_near = d_plus <= d_minus  # sorted() keeps the first of equals
     apex = _pick(plus_near != far_apex, plus, minus)
@@ -154,10 +154,10 @@ def _opensim_slides(p1, p2, r1, r2, radius, sweep):
     q1, q2, sw = p1, p2, sweep
 
     def keep(rows):
-        nonlocal idx, x1, y1, z1, x2, y2, z2, q1, q2, sw
+        nonlocal idx, x1, y1, z1, x2, y2, z2, q1, q2, sw, radius
         z1_all[idx], z2_all[idx] = z1, z2
         idx, x1, y1, z1, x2, y2, z2 = (a[rows] for a in (idx, x1, y1, z1, x2, y2, z2))
-        q1, q2, sw = q1[rows], q2[rows], sw[rows]
+        q1, q2, sw, radius = q1[rows], q2[rows], sw[rows], radius[rows]
 
     for _ in range(SPIRAL_MAX_SLIDES):
         rise = z2 - z1
@@ -185,9 +185,10 @@ def _opensim_slides(p1, p2, r1, r2, radius, sweep):
 
 
 def wrap_cylinder_rows(cyl, p1: np.ndarray, p2: np.ndarray, single: bool) -> WrapBatch:
-    """Wrap the pieces p1[g] -> p2[g] (cylinder frame [m], (G, 3)) over ``cyl``."""
-    r = cyl.radius
+    """Wrap the pieces p1[g] -> p2[g] (cylinder frame [m], (G, 3)) over ``cyl`` (its
+    ``radius`` and ``length`` may be arrays, one value per row)."""
     g = len(p1)
+    r = np.broadcast_to(np.asarray(cyl.radius, dtype=float), (g,))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         rho1, rho2 = np.hypot(p1[:, 0], p1[:, 1]), np.hypot(p2[:, 0], p2[:, 1])
         inside = (rho1 < r) | (rho2 < r)
@@ -231,7 +232,9 @@ def wrap_cylinder_rows(cyl, p1: np.ndarray, p2: np.ndarray, single: bool) -> Wra
             r1[:, 2], r2[:, 2] = z1, z2
             if not single and np.any(wraps):
                 rows = np.flatnonzero(wraps)
-                s1_, s2_ = _opensim_slides(p1[rows], p2[rows], r1[rows], r2[rows], r, sweep[rows])
+                s1_, s2_ = _opensim_slides(
+                    p1[rows], p2[rows], r1[rows], r2[rows], r[rows], sweep[rows]
+                )
                 r1[rows], r2[rows] = s1_, s2_
             arc = np.hypot(r * sweep, r2[:, 2] - r1[:, 2])
         else:
