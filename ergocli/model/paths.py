@@ -20,7 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ergocli.model.kinematics import KinematicsBatch
-from ergocli.model.variable_paths import VariablePath
+from ergocli.model.variable_paths import VariablePath, rotate
+
+FRAME_CHUNK = 64  # frames per product in StraightPaths.geometry (its temporaries stay in cache)
 
 
 @dataclass(frozen=True)
@@ -125,22 +127,33 @@ class StraightPaths:
         n_frames = len(kin.jac)
         if self.n_segments == 0:
             return PathGeometry(np.zeros((n_frames, 0)), np.zeros((n_frames, nv, 0)))
-        p = kin.points(self.point_joint, self.point_local)  # (F, n_pts, 3)
+        p = rotate(kin.rot[:, self.point_joint], self.point_local)
+        p += kin.trans[:, self.point_joint]  # (F, n_pts, 3)
         d = p[:, self.piece_b] - p[:, self.piece_a]
-        piece_len = np.linalg.norm(d, axis=-1)
+        piece_len = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2])
         # a piece of zero length has no direction: it pulls nowhere (u = 0), not NaN (such a
         # segment is refused where a posture is given; a sweep may still pass through one)
         u = d / np.where(piece_len > 0.0, piece_len, 1.0)[..., None]
-        f = np.zeros_like(p)
-        f[:, self.piece_a] += u  # a unit tension pulls each end towards the other
-        f[:, self.piece_b] -= u
-        wrench = np.concatenate((f, np.cross(p, f)), axis=-1)  # at the world origin: [f; p × f]
+        # a unit tension pulls each end towards the other: point i gains the direction of
+        # the piece it starts and loses that of the piece it ends (piece a -> a + 1)
+        start = np.zeros((n_frames, len(self.point_joint) + 1, 3))
+        start[:, self.piece_a + 1] = u
+        f = start[:, 1:] - start[:, :-1]
+        wrench = np.empty((n_frames, len(self.point_joint), 6))  # at the world origin: [f; p × f]
+        wrench[..., :3] = f
+        wrench[..., 3] = p[..., 1] * f[..., 2] - p[..., 2] * f[..., 1]
+        wrench[..., 4] = p[..., 2] * f[..., 0] - p[..., 0] * f[..., 2]
+        wrench[..., 5] = p[..., 0] * f[..., 1] - p[..., 1] * f[..., 0]
         # R[v, s] = sum over the points of s moved by v of J_v · w_p (structural non-zeros only)
-        contrib = np.einsum(
-            "ftr,frt->ft", wrench[:, self._t_point], kin.jac[:, :, self._t_dof], optimize=False
-        )
+        # (every point's wrench times the Jacobian, one product a frame, then the pairs; in
+        # chunks of frames that stay in cache: einsum over the pairs is 4x slower)
         moment_arms = np.zeros((n_frames, nv * self.n_segments))
         if len(self._targets):
+            contrib = np.empty((n_frames, len(self._t_point)))
+            for a in range(0, n_frames, FRAME_CHUNK):
+                b = a + FRAME_CHUNK
+                product = np.matmul(wrench[a:b], kin.jac[a:b])
+                contrib[a:b] = product[:, self._t_point, self._t_dof]
             moment_arms[:, self._targets] = np.add.reduceat(contrib, self._t_start, axis=1)
         lengths = np.add.reduceat(piece_len, self.segment_piece_start, axis=1)
         return PathGeometry(lengths, moment_arms.reshape(n_frames, nv, self.n_segments))
@@ -215,8 +228,9 @@ class MusclePaths:
         (:class:`ergocli.model.variable_batch.PathStack`), and written into the same arrays.
         """
         straight = self.straight.geometry(kin, kin.jac.shape[2])
-        if kin.speed_map is not None:
-            straight = PathGeometry(straight.lengths_m, kin.to_speeds(straight.moment_arms_m))
+        if kin.speed_map is not None:  # (one product per frame: einsum is 10x slower here)
+            speeds = np.matmul(kin.speed_map.transpose(0, 2, 1), straight.moment_arms_m)
+            straight = PathGeometry(straight.lengths_m, speeds)
         if not self.variable:
             return straight
         if kin.coords is None:
@@ -238,8 +252,9 @@ class MusclePaths:
         """:meth:`geometry` with every variable segment evaluated frame by frame by the scalar
         route (:meth:`VariablePath.evaluate`), the reference the fast route is tested against."""
         straight = self.straight.geometry(kin, kin.jac.shape[2])
-        if kin.speed_map is not None:
-            straight = PathGeometry(straight.lengths_m, kin.to_speeds(straight.moment_arms_m))
+        if kin.speed_map is not None:  # (one product per frame: einsum is 10x slower here)
+            speeds = np.matmul(kin.speed_map.transpose(0, 2, 1), straight.moment_arms_m)
+            straight = PathGeometry(straight.lengths_m, speeds)
         n_frames = len(kin.jac)
         lengths = np.empty((n_frames, self.n_segments))
         arms = np.zeros((n_frames, nv, self.n_segments))

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ergocli.model.variable_paths import compose, rotate, to_frame
 from ergocli.model.wrapping import WrapCylinder, WrapSphere, WrapStatus
 from ergocli.model.wrapping.cylinder_batch import _cross, _dot, wrap_cylinder_rows
 from ergocli.model.wrapping.sphere_batch import wrap_sphere_rows
@@ -131,7 +132,14 @@ class PathStack:
         self.stale = self.multi and self.n_wraps > 1
         self.row_surfaces = [self._row_surface(k) for k in range(self.n_wraps)]
         slot_joint = np.concatenate((self.point_joint, self.wrap_joint), axis=1)  # (S, P + W)
-        self.slot_support = self.support[slot_joint].astype(float)  # (S, P + W, nv_pin)
+        support = self.support[slot_joint]  # (S, P + W, nv_pin)
+        # the Pinocchio velocities that move some of a segment's bodies but not all: the
+        # others move its whole path rigidly, and their generalized force is zero (its
+        # round-off is all the scalar route adds there)
+        self.velocities = np.flatnonzero(np.any(support.any(axis=1) & ~support.all(axis=1), 0))
+        if any(self.moving):  # a moving point's work enters through its coordinate instead
+            self.velocities = np.arange(support.shape[2])
+        self.slot_support = support[:, :, self.velocities].astype(float)
         self.mask = np.array([s._mask for s in self.paths])  # (S, nv)
 
     def _row_surface(self, k: int) -> _RowSurface | None:
@@ -229,7 +237,7 @@ class _Batch:
                     value <= hi[seg] + CONDITIONAL_TOLERANCE
                 )
             if not st.moving[i]:
-                pos[:, i] = _matvec(R, st.point_local[seg, i]) + t  # as R @ local: bit for bit
+                pos[:, i] = rotate(R, st.point_local[seg, i]) + t  # as the scalar route's
                 continue
             p = st.paths[0].points[i]  # a stack with a moving point holds one segment
             c, fns, lo, hi = p.moving
@@ -296,8 +304,8 @@ class _Batch:
             st, seg, frame = self.stack, self.seg, self.frame
             joint = st.wrap_joint[seg, k]
             R = self.rot[frame, joint]
-            to_world = R @ st.wrap_rotation[seg, k]
-            origin = _matvec(R, st.wrap_translation[seg, k]) + self.trans[frame, joint]
+            to_world = compose(R, st.wrap_rotation[seg, k])
+            origin = rotate(R, st.wrap_translation[seg, k]) + self.trans[frame, joint]
             self._frames[k] = (to_world, origin)
         return self._frames[k]
 
@@ -357,19 +365,15 @@ class _Batch:
         r1s, r2s, arcs = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n)
         done = np.zeros(n, dtype=bool)  # a mandatory wrap was found
         pieces = [
-            j
-            for j in range(span[0], span[1])
-            if not self._same_surface(g.keys[j], g.keys[j + 1])
+            j for j in range(span[0], span[1]) if not self._same_surface(g.keys[j], g.keys[j + 1])
         ]  # the others are arcs already on this surface
         if pieces:  # every piece of every row in one call (the scalar route stops at a
             # mandatory wrap: the pieces after it are wrapped here too, and not used)
             ends = np.array(pieces)
             # each point of the span into the surface frame once (a point ends one piece and
-            # starts the next): the same row products as the scalar route's, bit for bit
+            # starts the next): the same products as the scalar route's, bit for bit
             first = span[0]
-            local = np.matmul(
-                (g.pos[:, first : span[1] + 1] - origin[:, None])[:, :, None], to_world[:, None]
-            )[:, :, 0]
+            local = to_frame(g.pos[:, first : span[1] + 1] - origin[:, None], to_world[:, None])
             # piece-major rows, so that a segment's frames are neighbours
             lo = local[:, ends - first].transpose(1, 0, 2).reshape(-1, 3)
             hi = local[:, ends + 1 - first].transpose(1, 0, 2).reshape(-1, 3)
@@ -380,8 +384,7 @@ class _Batch:
             all_arc = hits.arc_m.reshape(shape)
             # both contact points of every piece back into world in one product
             contacts = np.stack((hits.r1.reshape(*shape, 3), hits.r2.reshape(*shape, 3)), axis=2)
-            world = np.matmul(to_world[None, :, None], contacts[..., None])[..., 0]
-            world += origin[None, :, None]
+            world = rotate(to_world[None, :, None], contacts) + origin[None, :, None]
         every = np.arange(n)
         for q, j in enumerate(pieces):
             rows = every if q == 0 else np.flatnonzero(~done)
@@ -403,10 +406,7 @@ class _Batch:
             done[rows[mandatory]] = True
         out = []
         for at in (-1, *pieces):
-            if at == -1 and len(pieces) == 0:
-                rows = every
-            else:
-                rows = np.flatnonzero(best_at == at)
+            rows = np.flatnonzero(best_at == at)
             if len(rows) == 0:
                 continue
             sub = g if len(rows) == n else g.select(rows)
@@ -508,24 +508,34 @@ class _Batch:
             force[:, j] += u
             force[:, j + 1] -= u
         moment = _cross(g.pos.reshape(-1, 3), force.reshape(-1, 3)).reshape(size, n, 3)
+        wrench = np.zeros((size, self.wrench.shape[1], 6))  # every row finishes once
         for j, slot in enumerate(slots):
-            self.wrench[idx, slot, :3] += force[:, j]
-            self.wrench[idx, slot, 3:] += moment[:, j]
+            wrench[:, slot, :3] += force[:, j]
+            wrench[:, slot, 3:] += moment[:, j]
             e = keys[j]
             if e[1] < 0 and st.moving[e[0]]:
                 self.work[idx, e[0]] = _dot(force[:, j], dpos[idx, e[0]])
+        self.wrench[idx] = wrench
 
     def results(self, jac, rates, speed) -> tuple[np.ndarray, np.ndarray]:
         """Lengths (S, F) and moment-arm columns (S, F, nv) of every row."""
         st = self.stack
         n_seg, n_frames = len(st.paths), self.n_frames
-        wrench = self.wrench.reshape(n_seg, n_frames, -1, 6)
+        n_slots = self.wrench.shape[1]
         # generalized force of each slot's wrench through the frame's Jacobian, kept on the
-        # velocities that move the slot's body
-        column = np.matmul(wrench, jac[None])  # (S, F, slots, nv_pin)
-        column = (column * st.slot_support[:, None]).sum(axis=2)
+        # velocities that move the slot's body: one product per frame for all rows
+        wrench = self.wrench.reshape(n_seg, n_frames, n_slots, 6).transpose(1, 0, 2, 3)
+        v = st.velocities
+        column = np.matmul(wrench.reshape(n_frames, n_seg * n_slots, 6), jac[:, :, v])
+        column = column.reshape(n_frames, n_seg, n_slots, -1)
+        column = sum(column[:, :, k] * st.slot_support[:, k] for k in range(n_slots))
         if speed is not None:
-            column = np.matmul(column[:, :, None], speed[None])[:, :, 0]
+            column = np.matmul(column, speed[:, v])
+        elif len(v) < jac.shape[2]:
+            full = np.zeros((n_frames, n_seg, jac.shape[2]))
+            full[:, :, v] = column
+            column = full
+        column = column.transpose(1, 0, 2)  # (S, F, nv)
         if self.work is not None:
             work = self.work.reshape(n_seg, n_frames, -1)
             for i, p in enumerate(st.paths[0].points):

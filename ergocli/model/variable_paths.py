@@ -244,7 +244,7 @@ class VariablePath:
                     continue
             R, t = rot[p.joint], trans[p.joint]
             if p.moving is None:
-                path.append(_Entry(R @ p.local + t, p.joint, source=i))
+                path.append(_Entry(rotate(R, p.local) + t, p.joint, source=i))
                 continue
             c, fns, lo, hi = p.moving
             x = min(max(q[c], lo), hi)
@@ -313,8 +313,8 @@ class VariablePath:
 
     def _wrap_one(self, path, k: int, span, rot, trans, seen: _Seen) -> WrapStatus:
         w = self.wraps[k]
-        to_world = rot[w.joint] @ w.rotation
-        origin = rot[w.joint] @ w.translation + trans[w.joint]
+        to_world = compose(rot[w.joint], w.rotation)
+        origin = rotate(rot[w.joint], w.translation) + trans[w.joint]
         best, best_at, best_change, status = None, -1, math.inf, WrapStatus.NO_WRAP
         for j in range(span[0], span[1]):
             a, b = path[j], path[j + 1]
@@ -327,8 +327,8 @@ class VariablePath:
             status = hit.status
             if not hit.wraps:
                 continue
-            r1 = to_world @ hit.r1 + origin
-            r2 = to_world @ hit.r2 + origin
+            r1 = rotate(to_world, hit.r1) + origin
+            r2 = rotate(to_world, hit.r2) + origin
             if hit.status == WrapStatus.MANDATORY:
                 best, best_at = (r1, r2, hit.arc_m), j
                 break
@@ -377,6 +377,33 @@ class VariablePath:
                 else:
                     column += work * rates[e.coord]
         return np.where(self._mask, column, 0.0)
+
+
+def rotate(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """m @ v for rotations m (..., 3, 3) and vectors v (..., 3), summed term by term in a
+    fixed order: one posture here and a block of rows in :mod:`ergocli.model.variable_batch`
+    give the same bits (BLAS's small products depend on the memory layout, and a stacked
+    product costs a call per row)."""
+    return m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None] + m[..., 2] * v[..., 2, None]
+
+
+def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a @ b for (..., 3, 3) matrices, term by term as :func:`rotate`."""
+    return (
+        a[..., :, 0, None] * b[..., None, 0, :]
+        + a[..., :, 1, None] * b[..., None, 1, :]
+        + a[..., :, 2, None] * b[..., None, 2, :]
+    )
+
+
+def to_frame(v: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """v @ m (a world vector into the frame with axes m), term by term as :func:`rotate`
+    (the same bits as numpy's ``v @ m``)."""
+    return (
+        v[..., 0, None] * m[..., 0, :]
+        + v[..., 1, None] * m[..., 1, :]
+        + v[..., 2, None] * m[..., 2, :]
+    )
 
 
 def _dist(a: np.ndarray, b: np.ndarray) -> float:
