@@ -14,6 +14,8 @@ physiological data).
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -75,6 +77,66 @@ def test_fast_route_equals_scalar_route(name, variant, tmp_path):
     model = model_from_dict(_exact(doc) if variant == "exact" else doc, source=name)
     assert model.paths.has_variable
     kin = model.kinematics(_postures(model, np.random.default_rng(7)))
+    fast = model.paths.geometry(kin, model.nv)
+    ref = model.paths.geometry_reference(kin, model.nv)
+    assert np.max(np.abs(fast.lengths_m - ref.lengths_m)) <= FAST_TOL_M
+    assert np.max(np.abs(fast.moment_arms_m - ref.moment_arms_m)) <= FAST_TOL_M
+
+
+def _copies(doc: dict, rng, n: int = 3) -> dict:
+    """The model with n jittered copies of each muscle: its path points moved by up to 4 mm,
+    a conditional point's range shifted by up to 0.2 rad, so that several segments of one
+    structure (sharing wrap objects, or over other objects of the same kind) are stacked."""
+    muscles = []
+    for m in doc["muscles"]:
+        muscles.append(m)
+        for c in range(n):
+            twin = copy.deepcopy(m)
+            twin["name"] = f"{m['name']}_copy{c}"
+            for seg in twin["segments"]:
+                seg["name"] = f"{seg['name']}_copy{c}"
+                for point in seg["path"]:
+                    point["position"] = [float(x) + rng.uniform(-0.004, 0.004)
+                                         for x in point["position"]]  # fmt: skip
+                    if "active_when" in point:
+                        shift = rng.uniform(-0.2, 0.2)
+                        lo, hi = point["active_when"]["range"]
+                        point["active_when"]["range"] = [lo + shift, hi + shift]
+            muscles.append(twin)
+    doc["muscles"] = muscles
+    return doc
+
+
+@pytest.mark.parametrize("variant", ["opensim", "exact"])
+@pytest.mark.parametrize("name", list(MODELS))
+def test_stacked_segments_equal_scalar_route(name, variant, tmp_path):
+    """Segments of one structure are evaluated together (variable_batch.PathStack: one row
+    per segment and frame, surface sizes per row); each still gets the scalar route's
+    lengths and moment arms."""
+    doc = read_osim(om.write(tmp_path, name, MODELS[name]())).document
+    doc = _copies(_exact(doc) if variant == "exact" else doc, np.random.default_rng(5))
+    model = model_from_dict(doc, source=name)
+    stacks = [len(cols) for cols, _ in model.paths._stacks]
+    moving = sum(any(p.moving is not None for p in path.points) for _, path in model.paths.variable)
+    assert max(stacks) >= 4 or moving == len(model.paths.variable)  # stacked, or alone
+    kin = model.kinematics(_postures(model, np.random.default_rng(11))[::2])
+    fast = model.paths.geometry(kin, model.nv)
+    ref = model.paths.geometry_reference(kin, model.nv)
+    assert np.max(np.abs(fast.lengths_m - ref.lengths_m)) <= FAST_TOL_M
+    assert np.max(np.abs(fast.moment_arms_m - ref.moment_arms_m)) <= FAST_TOL_M
+
+
+def test_upper_body_stacks_equal_scalar_route():
+    """The built-in upper body: 70 wrapped segments in six stacks (spheres of both humeral
+    heads together, the elbow cylinders of both sides together...), random postures."""
+    from ergocli.library import builtin_models
+    from ergocli.model.musculoskeletal import load_model
+
+    model = load_model(builtin_models()["upper_body"])
+    assert len(model.paths._stacks) < len(model.paths.variable) / 5
+    rng = np.random.default_rng(2)
+    qs = rng.uniform(model.lower, model.upper, (60, model.nv))
+    kin = model.kinematics(qs)
     fast = model.paths.geometry(kin, model.nv)
     ref = model.paths.geometry_reference(kin, model.nv)
     assert np.max(np.abs(fast.lengths_m - ref.lengths_m)) <= FAST_TOL_M
