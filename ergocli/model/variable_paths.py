@@ -322,7 +322,10 @@ class VariablePath:
                 continue  # an arc already on this surface
             single = len(self.wraps) == 1
             hit = w.surface.wrap(
-                (a.pos - origin) @ to_world, (b.pos - origin) @ to_world, w.method, single
+                to_frame(a.pos - origin, to_world),
+                to_frame(b.pos - origin, to_world),
+                w.method,
+                single,
             )
             status = hit.status
             if not hit.wraps:
@@ -383,27 +386,39 @@ def rotate(m: np.ndarray, v: np.ndarray) -> np.ndarray:
     """m @ v for rotations m (..., 3, 3) and vectors v (..., 3), summed term by term in a
     fixed order: one posture here and a block of rows in :mod:`ergocli.model.variable_batch`
     give the same bits (BLAS's small products depend on the memory layout, and a stacked
-    product costs a call per row)."""
-    return m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None] + m[..., 2] * v[..., 2, None]
+    product costs a call per row). Arrays are done a component at a time (numpy is slow on
+    an innermost axis of 3)."""
+    if m.ndim == 2 and v.ndim == 1:
+        (a, b, c), (d, e, f), (g, h, i) = m.tolist()
+        x, y, z = v.tolist()
+        return np.array((a * x + b * y + c * z, d * x + e * y + f * z, g * x + h * y + i * z))
+    out = np.empty(np.broadcast_shapes(m.shape[:-1], v.shape))
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    for r in range(3):
+        out[..., r] = m[..., r, 0] * x + m[..., r, 1] * y + m[..., r, 2] * z
+    return out
 
 
 def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a @ b for (..., 3, 3) matrices, term by term as :func:`rotate`."""
-    return (
-        a[..., :, 0, None] * b[..., None, 0, :]
-        + a[..., :, 1, None] * b[..., None, 1, :]
-        + a[..., :, 2, None] * b[..., None, 2, :]
-    )
+    if a.ndim == 2 and b.ndim == 2:
+        return np.array([rotate(a, col) for col in b.T]).T
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    for c in range(3):
+        out[..., :, c] = rotate(a, b[..., :, c])
+    return out
 
 
 def to_frame(v: np.ndarray, m: np.ndarray) -> np.ndarray:
     """v @ m (a world vector into the frame with axes m), term by term as :func:`rotate`
     (the same bits as numpy's ``v @ m``)."""
-    return (
-        v[..., 0, None] * m[..., 0, :]
-        + v[..., 1, None] * m[..., 1, :]
-        + v[..., 2, None] * m[..., 2, :]
-    )
+    if m.ndim == 2 and v.ndim == 1:
+        return rotate(m.T.copy(), v)
+    out = np.empty(np.broadcast_shapes(m.shape[:-2] + (3,), v.shape))
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    for c in range(3):
+        out[..., c] = x * m[..., 0, c] + y * m[..., 1, c] + z * m[..., 2, c]
+    return out
 
 
 def _dist(a: np.ndarray, b: np.ndarray) -> float:
