@@ -111,6 +111,35 @@ class StraightPaths:
         counts = np.diff(self._segment_bounds())[:, None]
         return ((moved > 0) & (moved < counts)).T
 
+    def _chunk(self, rot, trans, jac) -> tuple[np.ndarray, np.ndarray | None]:
+        """Lengths (F, n_seg) and the structural non-zeros of R (F, targets) of F frames."""
+        n_frames = len(rot)
+        p = rotate(rot[:, self.point_joint], self.point_local)
+        p += trans[:, self.point_joint]  # (F, n_pts, 3)
+        d = p[:, self.piece_b] - p[:, self.piece_a]
+        piece_len = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2])
+        lengths = np.add.reduceat(piece_len, self.segment_piece_start, axis=1)
+        if not len(self._targets):
+            return lengths, None
+        # a piece of zero length has no direction: it pulls nowhere (u = 0), not NaN (such a
+        # segment is refused where a posture is given; a sweep may still pass through one)
+        u = d / np.where(piece_len > 0.0, piece_len, 1.0)[..., None]
+        # a unit tension pulls each end towards the other: point i gains the direction of
+        # the piece it starts and loses that of the piece it ends (piece a -> a + 1)
+        start = np.zeros((n_frames, len(self.point_joint) + 1, 3))
+        start[:, self.piece_a + 1] = u
+        f = start[:, 1:] - start[:, :-1]
+        wrench = np.empty((n_frames, len(self.point_joint), 6))  # at the world origin: [f; p × f]
+        wrench[..., :3] = f
+        wrench[..., 3] = p[..., 1] * f[..., 2] - p[..., 2] * f[..., 1]
+        wrench[..., 4] = p[..., 2] * f[..., 0] - p[..., 0] * f[..., 2]
+        wrench[..., 5] = p[..., 0] * f[..., 1] - p[..., 1] * f[..., 0]
+        # R[v, s] = sum over the points of s moved by v of J_v · w_p (structural non-zeros
+        # only): every point's wrench times the Jacobian, one product a frame, then the pairs
+        # (einsum over the pairs is 4x slower)
+        contrib = np.matmul(wrench, jac)[:, self._t_point, self._t_dof]
+        return lengths, np.add.reduceat(contrib, self._t_start, axis=1)
+
     def lengths(self, points: np.ndarray) -> np.ndarray:
         """Segment lengths [m] from world points, (n_pts, 3) -> (n_seg,) or batched (F, ...)."""
         if self.n_segments == 0:
@@ -127,35 +156,14 @@ class StraightPaths:
         n_frames = len(kin.jac)
         if self.n_segments == 0:
             return PathGeometry(np.zeros((n_frames, 0)), np.zeros((n_frames, nv, 0)))
-        p = rotate(kin.rot[:, self.point_joint], self.point_local)
-        p += kin.trans[:, self.point_joint]  # (F, n_pts, 3)
-        d = p[:, self.piece_b] - p[:, self.piece_a]
-        piece_len = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2])
-        # a piece of zero length has no direction: it pulls nowhere (u = 0), not NaN (such a
-        # segment is refused where a posture is given; a sweep may still pass through one)
-        u = d / np.where(piece_len > 0.0, piece_len, 1.0)[..., None]
-        # a unit tension pulls each end towards the other: point i gains the direction of
-        # the piece it starts and loses that of the piece it ends (piece a -> a + 1)
-        start = np.zeros((n_frames, len(self.point_joint) + 1, 3))
-        start[:, self.piece_a + 1] = u
-        f = start[:, 1:] - start[:, :-1]
-        wrench = np.empty((n_frames, len(self.point_joint), 6))  # at the world origin: [f; p × f]
-        wrench[..., :3] = f
-        wrench[..., 3] = p[..., 1] * f[..., 2] - p[..., 2] * f[..., 1]
-        wrench[..., 4] = p[..., 2] * f[..., 0] - p[..., 0] * f[..., 2]
-        wrench[..., 5] = p[..., 0] * f[..., 1] - p[..., 1] * f[..., 0]
-        # R[v, s] = sum over the points of s moved by v of J_v · w_p (structural non-zeros only)
-        # (every point's wrench times the Jacobian, one product a frame, then the pairs; in
-        # chunks of frames that stay in cache: einsum over the pairs is 4x slower)
+        lengths = np.empty((n_frames, self.n_segments))
         moment_arms = np.zeros((n_frames, nv * self.n_segments))
-        if len(self._targets):
-            contrib = np.empty((n_frames, len(self._t_point)))
-            for a in range(0, n_frames, FRAME_CHUNK):
-                b = a + FRAME_CHUNK
-                product = np.matmul(wrench[a:b], kin.jac[a:b])
-                contrib[a:b] = product[:, self._t_point, self._t_dof]
-            moment_arms[:, self._targets] = np.add.reduceat(contrib, self._t_start, axis=1)
-        lengths = np.add.reduceat(piece_len, self.segment_piece_start, axis=1)
+        for a in range(0, n_frames, FRAME_CHUNK):  # temporaries that stay in cache
+            b = min(a + FRAME_CHUNK, n_frames)
+            rot, trans, jac = kin.rot[a:b], kin.trans[a:b], kin.jac[a:b]
+            lengths[a:b], arms = self._chunk(rot, trans, jac)
+            if arms is not None:
+                moment_arms[a:b, self._targets] = arms
         return PathGeometry(lengths, moment_arms.reshape(n_frames, nv, self.n_segments))
 
 
