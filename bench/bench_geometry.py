@@ -69,7 +69,7 @@ def main(profile: bool = False) -> None:
         t = {}
         for n in (2, 256):
             model, kin = arm26_kinematics(n, Path(tmp))
-            t[n] = best_time(lambda m=model, k=kin: m.muscle_state_from(k), 15)
+            t[n] = best_time(lambda m=model, k=kin: m.muscle_state_from(k), 40)
         per = (t[256] - t[2]) / 254
         print(
             f"arm26_like geometry: T(2) = {1e3 * t[2]:.2f} ms, T(256) = {1e3 * t[256]:.2f} ms, "
