@@ -20,7 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ergocli.model.kinematics import KinematicsBatch
-from ergocli.model.variable_paths import VariablePath
+from ergocli.model.variable_paths import VariablePath, rotate
+
+FRAME_CHUNK = 64  # frames per product in StraightPaths.geometry (its temporaries stay in cache)
 
 
 @dataclass(frozen=True)
@@ -109,6 +111,35 @@ class StraightPaths:
         counts = np.diff(self._segment_bounds())[:, None]
         return ((moved > 0) & (moved < counts)).T
 
+    def _chunk(self, rot, trans, jac) -> tuple[np.ndarray, np.ndarray | None]:
+        """Lengths (F, n_seg) and the structural non-zeros of R (F, targets) of F frames."""
+        n_frames = len(rot)
+        p = rotate(rot[:, self.point_joint], self.point_local)
+        p += trans[:, self.point_joint]  # (F, n_pts, 3)
+        d = p[:, self.piece_b] - p[:, self.piece_a]
+        piece_len = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] + d[..., 2] * d[..., 2])
+        lengths = np.add.reduceat(piece_len, self.segment_piece_start, axis=1)
+        if not len(self._targets):
+            return lengths, None
+        # a piece of zero length has no direction: it pulls nowhere (u = 0), not NaN (such a
+        # segment is refused where a posture is given; a sweep may still pass through one)
+        u = d / np.where(piece_len > 0.0, piece_len, 1.0)[..., None]
+        # a unit tension pulls each end towards the other: point i gains the direction of
+        # the piece it starts and loses that of the piece it ends (piece a -> a + 1)
+        start = np.zeros((n_frames, len(self.point_joint) + 1, 3))
+        start[:, self.piece_a + 1] = u
+        f = start[:, 1:] - start[:, :-1]
+        wrench = np.empty((n_frames, len(self.point_joint), 6))  # at the world origin: [f; p × f]
+        wrench[..., :3] = f
+        wrench[..., 3] = p[..., 1] * f[..., 2] - p[..., 2] * f[..., 1]
+        wrench[..., 4] = p[..., 2] * f[..., 0] - p[..., 0] * f[..., 2]
+        wrench[..., 5] = p[..., 0] * f[..., 1] - p[..., 1] * f[..., 0]
+        # R[v, s] = sum over the points of s moved by v of J_v · w_p (structural non-zeros
+        # only): every point's wrench times the Jacobian, one product a frame, then the pairs
+        # (einsum over the pairs is 4x slower)
+        contrib = np.matmul(wrench, jac)[:, self._t_point, self._t_dof]
+        return lengths, np.add.reduceat(contrib, self._t_start, axis=1)
+
     def lengths(self, points: np.ndarray) -> np.ndarray:
         """Segment lengths [m] from world points, (n_pts, 3) -> (n_seg,) or batched (F, ...)."""
         if self.n_segments == 0:
@@ -125,24 +156,14 @@ class StraightPaths:
         n_frames = len(kin.jac)
         if self.n_segments == 0:
             return PathGeometry(np.zeros((n_frames, 0)), np.zeros((n_frames, nv, 0)))
-        p = kin.points(self.point_joint, self.point_local)  # (F, n_pts, 3)
-        d = p[:, self.piece_b] - p[:, self.piece_a]
-        piece_len = np.linalg.norm(d, axis=-1)
-        # a piece of zero length has no direction: it pulls nowhere (u = 0), not NaN (such a
-        # segment is refused where a posture is given; a sweep may still pass through one)
-        u = d / np.where(piece_len > 0.0, piece_len, 1.0)[..., None]
-        f = np.zeros_like(p)
-        f[:, self.piece_a] += u  # a unit tension pulls each end towards the other
-        f[:, self.piece_b] -= u
-        wrench = np.concatenate((f, np.cross(p, f)), axis=-1)  # at the world origin: [f; p × f]
-        # R[v, s] = sum over the points of s moved by v of J_v · w_p (structural non-zeros only)
-        contrib = np.einsum(
-            "ftr,frt->ft", wrench[:, self._t_point], kin.jac[:, :, self._t_dof], optimize=False
-        )
+        lengths = np.empty((n_frames, self.n_segments))
         moment_arms = np.zeros((n_frames, nv * self.n_segments))
-        if len(self._targets):
-            moment_arms[:, self._targets] = np.add.reduceat(contrib, self._t_start, axis=1)
-        lengths = np.add.reduceat(piece_len, self.segment_piece_start, axis=1)
+        for a in range(0, n_frames, FRAME_CHUNK):  # temporaries that stay in cache
+            b = min(a + FRAME_CHUNK, n_frames)
+            rot, trans, jac = kin.rot[a:b], kin.trans[a:b], kin.jac[a:b]
+            lengths[a:b], arms = self._chunk(rot, trans, jac)
+            if arms is not None:
+                moment_arms[a:b, self._targets] = arms
         return PathGeometry(lengths, moment_arms.reshape(n_frames, nv, self.n_segments))
 
 
@@ -181,6 +202,7 @@ class MusclePaths:
             [i for i in range(self.n_segments) if i not in taken], dtype=np.intp
         )
         self._nv = support.shape[1] if pin_pattern is None else pin_pattern.shape[1]
+        self._stacks = _stacks(self.variable)
 
     @property
     def has_variable(self) -> bool:
@@ -209,13 +231,14 @@ class MusclePaths:
     def geometry(self, kin: KinematicsBatch, nv: int) -> PathGeometry:
         """Lengths and moment arms from precomputed kinematics (F frames).
 
-        The straight segments are one numpy pass over all frames; each variable segment is
-        evaluated for all frames at once (:mod:`ergocli.model.variable_batch`) and written
-        into the same arrays.
+        The straight segments are one numpy pass over all frames; the variable segments are
+        evaluated for all frames at once, those of one structure together
+        (:class:`ergocli.model.variable_batch.PathStack`), and written into the same arrays.
         """
         straight = self.straight.geometry(kin, kin.jac.shape[2])
-        if kin.speed_map is not None:
-            straight = PathGeometry(straight.lengths_m, kin.to_speeds(straight.moment_arms_m))
+        if kin.speed_map is not None:  # (one product per frame: einsum is 10x slower here)
+            speeds = np.matmul(kin.speed_map.transpose(0, 2, 1), straight.moment_arms_m)
+            straight = PathGeometry(straight.lengths_m, speeds)
         if not self.variable:
             return straight
         if kin.coords is None:
@@ -225,18 +248,21 @@ class MusclePaths:
         arms = np.zeros((n_frames, nv, self.n_segments))
         lengths[:, self._straight_index] = straight.lengths_m
         arms[:, :, self._straight_index] = straight.moment_arms_m
-        for i, path in self.variable:
-            lengths[:, i], arms[:, :, i] = path.evaluate_batch(
+        for columns, stack in self._stacks:
+            seg_lengths, seg_arms = stack.evaluate(
                 kin.rot, kin.trans, kin.jac, kin.coords, kin.rates, kin.speed_map
             )
+            lengths[:, columns] = seg_lengths.T
+            arms[:, :, columns] = seg_arms.transpose(1, 2, 0)
         return PathGeometry(lengths, arms)
 
     def geometry_reference(self, kin: KinematicsBatch, nv: int) -> PathGeometry:
         """:meth:`geometry` with every variable segment evaluated frame by frame by the scalar
         route (:meth:`VariablePath.evaluate`), the reference the fast route is tested against."""
         straight = self.straight.geometry(kin, kin.jac.shape[2])
-        if kin.speed_map is not None:
-            straight = PathGeometry(straight.lengths_m, kin.to_speeds(straight.moment_arms_m))
+        if kin.speed_map is not None:  # (one product per frame: einsum is 10x slower here)
+            speeds = np.matmul(kin.speed_map.transpose(0, 2, 1), straight.moment_arms_m)
+            straight = PathGeometry(straight.lengths_m, speeds)
         n_frames = len(kin.jac)
         lengths = np.empty((n_frames, self.n_segments))
         arms = np.zeros((n_frames, nv, self.n_segments))
@@ -249,3 +275,18 @@ class MusclePaths:
             for i, path in self.variable:
                 lengths[f, i], arms[f, :, i] = path.evaluate(rot, trans, jac, q, rates, speed)
         return PathGeometry(lengths, arms)
+
+
+def _stacks(variable: list[tuple[int, VariablePath]]) -> list[tuple[np.ndarray, object]]:
+    """The variable segments stacked by structure: (segment indices, PathStack) each."""
+    if not variable:
+        return []
+    from ergocli.model.variable_batch import PathStack, structure_key
+
+    by_key: dict[tuple, list[tuple[int, VariablePath]]] = {}
+    for i, path in variable:
+        by_key.setdefault(structure_key(path), []).append((i, path))
+    return [
+        (np.array([i for i, _ in members], dtype=np.intp), PathStack([p for _, p in members]))
+        for members in by_key.values()
+    ]
