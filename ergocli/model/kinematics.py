@@ -54,11 +54,16 @@ class KinematicsBatch:
         """Map generalized forces (F, nv_pin, ...) to the posture's speeds (F, nv, ...)."""
         if self.speed_map is None:
             return per_pin
+        st = np.swapaxes(self.speed_map, 1, 2)  # matmul: ~10x einsum's time on these shapes
+        if per_pin.ndim == 2:
+            return np.matmul(st, per_pin[:, :, None])[:, :, 0]
+        if per_pin.ndim == 3:
+            return np.matmul(st, per_pin)
         return np.einsum("fkv,fk...->fv...", self.speed_map, per_pin)
 
     def points(self, joint: np.ndarray, local: np.ndarray) -> np.ndarray:
         """World positions (F, n, 3) of points given in their joints' frames [m]."""
-        return np.einsum("fpij,pj->fpi", self.rot[:, joint], local) + self.trans[:, joint]
+        return np.matmul(self.rot[:, joint], local[None, :, :, None])[..., 0] + self.trans[:, joint]
 
 
 def support_matrix(model: pin.Model) -> np.ndarray:
