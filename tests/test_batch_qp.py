@@ -155,3 +155,21 @@ def test_solve_frame_falls_back_to_piqp_when_the_exact_solver_does_not_certify(
     assert kkt(A[0], b[0], w[0], lin[0], lo, hi, x) < (1e-8 if max_newton else 1e-5)
     if max_newton == 0:
         assert iterations > 5  # PIQP's interior-point iterations
+
+
+def test_rows_no_segment_couples_are_solved_apart_with_the_same_optimum(rng):
+    """Two arms on a fixed thorax: segments act on one group of rows or the other, so the
+    dual separates; each frame still meets the KKT conditions of the whole problem and the
+    split finds the groups."""
+    A1, b1, w1, l1, lo1, hi1, _ = random_problems(rng, frames=30, m=3, n=8)
+    A2, b2, w2, l2, lo2, hi2, _ = random_problems(rng, frames=30, m=2, n=6)
+    A = np.zeros((30, 5, 14))
+    A[:, :3, :8], A[:, 3:, 8:] = A1, A2
+    b, w, lin = np.hstack((b1, b2)), np.hstack((w1, w2)), np.hstack((l1, l2))
+    lo, hi = np.concatenate((lo1, lo2)), np.concatenate((hi1, hi2))
+    groups = batch._independent_rows(np.any(A != 0, axis=0))
+    assert [list(g) for g in groups] == [[0, 1, 2], [3, 4]]
+    sol = solve_dual(DenseRows(A), b, w, lin, lo, hi, RHO)
+    assert sol.certified.mean() > 0.9
+    for f in np.flatnonzero(sol.certified):
+        assert kkt(A[f], b[f], w[f], lin[f], lo, hi, sol.x[f]) < 1e-8

@@ -44,31 +44,33 @@ REGULARISATION = 1e-11  # relative, on the m × m curvature (a row with no segme
 class DenseRows:
     """A (F, m, n) block of scaled torque per unit activation (or (1, m, n) for one posture)."""
 
-    def __init__(self, A: np.ndarray, At: np.ndarray | None = None) -> None:
+    def __init__(self, A: np.ndarray) -> None:
         self.A = A
-        # contiguous transposes: numpy hands batched products of contiguous blocks to BLAS
-        self.At = np.ascontiguousarray(np.swapaxes(A, 1, 2)) if At is None else At
 
     def take(self, rows: np.ndarray) -> DenseRows:
         """The rows of frames ``rows`` (indices into this block's frames)."""
         if self.A.shape[0] == 1 or len(rows) == self.A.shape[0]:  # one for all, or all
             return self
-        return DenseRows(self.A[rows], self.At[rows])
+        return DenseRows(self.A[rows])
 
     def absolute(self) -> DenseRows:
-        return DenseRows(np.abs(self.A), np.abs(self.At))
+        return DenseRows(np.abs(self.A))
 
     def transpose_times(self, lam: np.ndarray) -> np.ndarray:
         """A^T lambda, (F, n)."""
-        return np.matmul(self.At, lam[:, :, None])[:, :, 0]
+        return np.matmul(lam[:, None, :], self.A)[:, 0]
 
     def times(self, alpha: np.ndarray) -> np.ndarray:
         """A alpha, (F, m)."""
         return np.matmul(self.A, alpha[:, :, None])[:, :, 0]
 
     def curvature(self, d: np.ndarray) -> np.ndarray:
-        """A diag(d) A^T, (F, m, m)."""
-        return np.matmul(self.A * d[:, None, :], self.At)
+        """A diag(d) A^T, (F, m, m), over the segments with d > 0 in some frame only."""
+        cols = np.flatnonzero(np.any(d > 0, axis=0))
+        if len(cols) > 0.7 * d.shape[1]:
+            return np.matmul(self.A * d[:, None, :], np.swapaxes(self.A, 1, 2))
+        A = np.broadcast_to(self.A, (d.shape[0], *self.A.shape[1:]))[:, :, cols]
+        return np.matmul(A * d[:, None, cols], np.swapaxes(A, 1, 2))
 
     def blocked(self, up: np.ndarray, down: np.ndarray) -> np.ndarray:
         """Per row, whether some segment acting on it could still move with a rising
@@ -118,10 +120,13 @@ def solve_dual(
     n = len(lo)
     weights = np.broadcast_to(weights, (n_frames, n))
     linear = np.broadcast_to(linear, (n_frames, n))
-    if isinstance(rows, DenseRows):
-        used = np.flatnonzero(np.any(rows.A != 0.0, axis=(0, 1)))
-        if len(used) < n:  # segments acting on no free DOF rest at clip(c): solve the others
-            return _without_idle(rows, used, b, weights, linear, lo, hi, rho, start)
+    acting = np.any(rows.A != 0.0, axis=0)  # (m, n): segment i acts on row k in some frame
+    used = np.flatnonzero(acting.any(axis=0))
+    if len(used) < n:  # segments acting on no free DOF rest at clip(c): solve the others
+        return _without_idle(rows, used, b, weights, linear, lo, hi, rho, start)
+    groups = _independent_rows(acting)
+    if len(groups) > 1:  # no segment couples these groups of rows: the dual separates
+        return _by_group(groups, acting, rows, b, weights, linear, lo, hi, rho, start)
     acts = weights > 0
     inv2w = np.where(acts, 0.5 / np.where(acts, weights, 1.0), 0.0)
     eye = np.eye(m)
@@ -136,18 +141,15 @@ def solve_dual(
     iterations = np.zeros(n_frames, dtype=np.int64)
 
     def evaluate(sub, lam_s, rows_s):
-        """alpha(lambda), the dual value and its gradient for the frames ``rows_s``."""
+        """alpha(lambda), the unclipped u and the dual's gradient for the frames ``rows_s``."""
         v = sub.transpose_times(lam_s)
         u = (v - linear[rows_s]) * inv2w[rows_s]
         a = np.where(acts[rows_s], np.clip(u, lo, hi), lo)
-        w = weights[rows_s]
-        value = np.einsum("fn,fn->f", w * a + linear[rows_s] - v, a)
-        value += np.einsum("fm,fm->f", lam_s, b[rows_s])
-        return a, u, value, b[rows_s] - sub.times(a)
+        return a, u, b[rows_s] - sub.times(a)
 
     def round_off(lam_s, u_s, rows_s):
         """A bound on the round-off of b - A alpha(lambda) (large multipliers)."""
-        absolute = rows.absolute().take(rows_s)
+        absolute = rows.take(rows_s).absolute()
         inside = (u_s > lo) & (u_s < hi) & acts[rows_s]
         magnitude = absolute.transpose_times(np.abs(lam_s)) + np.abs(linear[rows_s])
         error = np.where(inside, magnitude * inv2w[rows_s], 0.0)
@@ -200,7 +202,7 @@ def solve_dual(
 
     todo = np.arange(n_frames)
     sub = rows  # the rows of the frames in ``todo``, kept in step with it
-    a, u, value, g = evaluate(sub, lam, todo)
+    a, u, g = evaluate(sub, lam, todo)
     alpha[:], grad[:] = a, g
     for _ in range(MAX_NEWTON + 1):
         if len(todo) == 0:
@@ -210,7 +212,8 @@ def solve_dual(
         open_g = np.where(held, 0.0, g)
         miss = np.abs(open_g).max(axis=1, initial=0.0)
         done = miss <= CERTIFIED
-        near = ~done & (miss <= 1e3 * CERTIFIED * np.maximum(1.0, np.abs(lam_t).max(axis=1)))
+        big = np.abs(lam_t).max(axis=1)
+        near = ~done & (big >= 1e3) & (miss <= 1e3 * CERTIFIED * big)
         if near.any():  # large multipliers: allow the round-off of A alpha(lambda) itself
             done[near] = miss[near] <= round_off(lam_t[near], u[near], todo[near])
         certified[todo[done]] = True
@@ -218,7 +221,7 @@ def solve_dual(
         if not keep.any() or _ == MAX_NEWTON:
             break
         todo, lam_t, held, open_g = todo[keep], lam_t[keep], held[keep], open_g[keep]
-        a, u, value = a[keep], u[keep], value[keep]
+        a, u = a[keep], u[keep]
         sub = sub.take(np.flatnonzero(keep))
         u_before = u
         inside = (u > lo) & (u < hi) & acts[todo]
@@ -237,7 +240,7 @@ def solve_dual(
             if jump.any():
                 lam_t[k] = np.where(jump, np.where(rising, rho, -rho), lam_t[k])
                 lam[todo] = lam_t
-                _, u_new, _, _ = evaluate(sub_k, lam_t[k], todo[k])
+                _, u_new, _ = evaluate(sub_k, lam_t[k], todo[k])
                 u[k] = u_new
                 u_before = u
                 held[k] |= jump
@@ -255,7 +258,7 @@ def solve_dual(
         # the full step when it ends near the maximum along its ray (0 <= D'(1) <= D'(0)/10:
         # the last steps, where the active set has settled); else the exact maximum
         full = np.clip(lam_t + step, -rho, rho)
-        a, u, value, g = evaluate(sub, full, todo)
+        a, u, g = evaluate(sub, full, todo)
         slope = np.einsum("fm,fm->f", step, g)
         past = (slope < 0.0) | (slope > 0.1 * np.einsum("fm,fm->f", step, open_g))
         if past.any():
@@ -266,15 +269,15 @@ def solve_dual(
             stuck = np.zeros(len(todo), dtype=bool)
             stuck[k] = ~(t > 0) & (np.abs(open_g[k]).max(axis=1, initial=0.0) > CERTIFIED)
             full[k] = np.clip(lam_t[k] + t[:, None] * step[k], -rho, rho)
-            ak, uk, vk, gk = evaluate(sub_k, full[k], todo[k])
-            a[k], u[k], value[k], g[k] = ak, uk, vk, gk
+            ak, uk, gk = evaluate(sub_k, full[k], todo[k])
+            a[k], u[k], g[k] = ak, uk, gk
         else:
             stuck = np.zeros(len(todo), dtype=bool)
         lam_t = full
         lam[todo] = lam_t
         alpha[todo], grad[todo] = a, g
         if stuck.any():
-            todo, a, u, value, g = (v[~stuck] for v in (todo, a, u, value, g))
+            todo, a, u, g = (v[~stuck] for v in (todo, a, u, g))
             sub = sub.take(np.flatnonzero(~stuck))
     x = np.zeros((n_frames, n + 2 * m))
     x[:, :n] = alpha
@@ -310,6 +313,51 @@ def _without_idle(rows, used, b, weights, linear, lo, hi, rho, start) -> BatchSo
     x[:, used] = part.x[:, : len(used)]
     x[:, n:] = part.x[:, len(used) :]
     return BatchSolution(x, part.multipliers, part.certified, part.iterations)
+
+
+def _independent_rows(acting: np.ndarray) -> list[np.ndarray]:
+    """Groups of rows no segment couples (the connected parts of the rows' graph: two rows
+    are linked when a segment acts on both), as sorted row indices."""
+    m = acting.shape[0]
+    if m < 2:
+        return [np.arange(m)]
+    linked = (acting.astype(np.int64) @ acting.T.astype(np.int64)) > 0
+    np.fill_diagonal(linked, True)
+    reach = linked
+    for _ in range(int(np.ceil(np.log2(m))) + 1):  # transitive closure by squaring
+        reach = (reach.astype(np.int64) @ reach.astype(np.int64)) > 0
+    seen = np.zeros(m, dtype=bool)
+    groups = []
+    for k in range(m):
+        if not seen[k]:
+            rows = np.flatnonzero(reach[k])
+            seen[rows] = True
+            groups.append(rows)
+    return groups
+
+
+def _by_group(groups, acting, rows, b, weights, linear, lo, hi, rho, start) -> BatchSolution:
+    """solve_dual on each group of rows with the segments acting on it, put together."""
+    n, m = len(lo), b.shape[1]
+    x = np.zeros((len(b), n + 2 * m))
+    lam = np.zeros((len(b), m))
+    certified = np.ones(len(b), dtype=bool)
+    iterations = np.zeros(len(b), dtype=np.int64)
+    for k in groups:
+        cols = np.flatnonzero(acting[k].any(axis=0))
+        part = solve_dual(
+            DenseRows(np.ascontiguousarray(rows.A[:, k][:, :, cols])), b[:, k],
+            weights[:, cols], linear[:, cols], lo[cols], hi[cols], rho,
+            None if start is None else start[:, k],
+        )  # fmt: skip
+        mk, nc = len(k), len(cols)
+        x[:, cols] = part.x[:, :nc]
+        x[:, n + k] = part.x[:, nc : nc + mk]
+        x[:, n + m + k] = part.x[:, nc + mk :]
+        lam[:, k] = part.multipliers
+        certified &= part.certified
+        iterations = np.maximum(iterations, part.iterations)
+    return BatchSolution(x, lam, certified, iterations)
 
 
 __all__ = ["BatchSolution", "DenseRows", "solve_dual"]
