@@ -38,6 +38,7 @@ import numpy as np
 CERTIFIED = 1e-12  # |b - A alpha| on rows without a reserve [scaled: rows are O(1)]
 MAX_NEWTON = 30  # Newton steps per frame before the frame is left to PIQP
 ROUND_OFF = 64 * np.finfo(float).eps  # per operation chain, in the certificate's bound
+SAMPLE_EVERY = 4  # frames: about half the Newton steps of a sweep's block (upper_body)
 REGULARISATION = 1e-11  # relative, on the m × m curvature (a row with no segment inside)
 
 
@@ -104,6 +105,7 @@ def solve_dual(
     hi: np.ndarray,
     rho: float,
     start: np.ndarray | None = None,
+    sample: bool = True,
 ) -> BatchSolution:
     """Solve F frames of the QP (module docstring).
 
@@ -114,7 +116,9 @@ def solve_dual(
         linear: l_i, (F, n) or (1, n).
         lo, hi: Activation bounds, (n,).
         rho: Penalty on the (scaled) reserves.
-        start: Multipliers to start from, (F, m) (default 0).
+        start: Multipliers to start from, (F, m) (default: those of the problem without
+            activation bounds, or a solved sample frame's where closer).
+        sample: Solve every SAMPLE_EVERY-th frame first to start the others from.
     """
     n_frames, m = b.shape
     n = len(lo)
@@ -130,11 +134,6 @@ def solve_dual(
     acts = weights > 0
     inv2w = np.where(acts, 0.5 / np.where(acts, weights, 1.0), 0.0)
     eye = np.eye(m)
-    if start is None:  # the multipliers of the problem without activation bounds
-        H = _regularised(rows.curvature(np.broadcast_to(inv2w, (n_frames, n))), eye)
-        rhs = b + rows.times(np.broadcast_to(linear * inv2w, (n_frames, n)))
-        start = np.linalg.solve(H, rhs[:, :, None])[:, :, 0]
-    lam = np.clip(start, -rho, rho)
     alpha = np.empty((n_frames, n))
     grad = np.empty((n_frames, m))
     certified = np.zeros(n_frames, dtype=bool)
@@ -200,6 +199,28 @@ def solve_dual(
         t = np.where(crossed & (first > 0), root, t_max)
         return np.where(start > 0, np.minimum(t, t_max), 0.0)
 
+    ahead = None
+    if start is None:  # the multipliers of the problem without activation bounds
+        H = _regularised(rows.curvature(np.broadcast_to(inv2w, (n_frames, n))), eye)
+        rhs = b + rows.times(np.broadcast_to(linear * inv2w, (n_frames, n)))
+        start = np.linalg.solve(H, rhs[:, :, None])[:, :, 0]
+        if sample and n_frames >= 2 * SAMPLE_EVERY:
+            # frames of a sweep follow one another: solve every SAMPLE_EVERY-th first, and
+            # start each other frame from its sample where that is closer (smaller gradient)
+            pick = np.arange(0, n_frames, SAMPLE_EVERY)
+            ahead = solve_dual(
+                rows.take(pick), b[pick], weights[pick], linear[pick], lo, hi, rho,
+                start[pick], sample=False,
+            )  # fmt: skip
+            guess = ahead.multipliers[np.arange(n_frames) // SAMPLE_EVERY]
+            every = np.arange(n_frames)
+            near = np.abs(evaluate(rows, np.clip(guess, -rho, rho), every)[2]).max(axis=1)
+            plain = np.abs(evaluate(rows, np.clip(start, -rho, rho), every)[2]).max(axis=1)
+            start = np.where((near < plain)[:, None], guess, start)
+            start[pick] = ahead.multipliers
+    lam = np.clip(start, -rho, rho)
+    if ahead is not None:
+        iterations[pick] = ahead.iterations
     todo = np.arange(n_frames)
     sub = rows  # the rows of the frames in ``todo``, kept in step with it
     a, u, g = evaluate(sub, lam, todo)
