@@ -23,6 +23,10 @@ cancel; OpenSim's is measured in the same run when ``opensim`` imports.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy, as `ergo` (ergocli/entry.py)
+
 import statistics
 import subprocess
 import sys

@@ -12,6 +12,10 @@ Run: ``.venv/bin/python bench/bench_geometry.py [--profile]``.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy, as `ergo` (ergocli/entry.py)
+
 import sys
 import tempfile
 import time

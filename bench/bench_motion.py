@@ -14,6 +14,10 @@ Times cover the solve only (model and scenario loading, trajectory splines exclu
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy, as `ergo` (ergocli/entry.py)
+
 import statistics
 import sys
 import time

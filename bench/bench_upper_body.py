@@ -10,6 +10,10 @@ Run: ``.venv/bin/python bench/bench_upper_body.py [N]``.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy, as `ergo` (ergocli/entry.py)
+
 import statistics
 import sys
 import time
