@@ -17,7 +17,9 @@ Cases (median over repeats; the machine is small and noisy):
 Times of (a)-(d) cover the frame solves only (model loading and the strength LP excluded). In
 (e) and (f) the time per frame is (T(200) - T(2)) / 198 for both programs (OpenSim on the
 large model: (T(12) - T(2)) / 10 of the same frames), so that start-up and model loading
-cancel; OpenSim's is measured in the same run when ``opensim`` imports.
+cancel, as the median over repeated pairs of runs made back to back (so that both runs of a
+pair see the same state of the shared machine); OpenSim's is measured in the same run when
+``opensim`` imports.
 ``--quick`` skips OpenSim on the large model (minutes).
 """
 
@@ -72,6 +74,22 @@ def per_frame(t_n: float, t_2: float, n: int = N_SWEEP) -> float:
     return (t_n - t_2) / (n - 2)
 
 
+def paired_per_frame(short, long, n: int, repeats: int, timed: bool = False) -> float:
+    """Median over ``repeats`` of (T(n) - T(2)) / (n - 2), each pair of runs back to back so
+    that both see the same state of this shared, noisy machine (``timed``: the callables
+    return their own time [s]; otherwise they are timed here)."""
+
+    def seconds(fn) -> float:
+        if timed:
+            return fn()
+        t0 = time.perf_counter()
+        fn()
+        return time.perf_counter() - t0
+
+    short(), long()  # warm-up (imports, first setup)
+    return statistics.median(per_frame(seconds(long), seconds(short), n) for _ in range(repeats))
+
+
 def versus_opensim(
     label, text, name, coord, stop_rad, fixed, repeats, osim_repeats, tmp, osim_frames=N_SWEEP,
     motion=False,
@@ -97,25 +115,23 @@ def versus_opensim(
         times = np.linspace(0.0, 1.0, N_SWEEP)
         q, qd, qdd = table_trajectory(times, qs, times)
         motions = {n: Trajectory(times[:n], q[:n], qd[:n], qdd[:n]) for n in (2, N_SWEEP)}
-        t = {n: median_time(lambda tr=tr: solve_motion(sc, tr), repeats)
-             for n, tr in motions.items()}  # fmt: skip
+        run = {n: (lambda tr=tr: solve_motion(sc, tr)) for n, tr in motions.items()}
         held = int(solve_motion(sc, motions[N_SWEEP]).optimal.sum())
     else:
         frames = {n: FrameSet(qs[:n], np.zeros((n, 0))) for n in (2, N_SWEEP)}
-        t = {n: median_time(lambda f=f: run_frames(sc, f), repeats) for n, f in frames.items()}
+        run = {n: (lambda f=f: run_frames(sc, f)) for n, f in frames.items()}
         held = int(run_frames(sc, frames[N_SWEEP]).optimal.sum())
-    ours = per_frame(t[N_SWEEP], t[2])
+    ours = paired_per_frame(run[2], run[N_SWEEP], N_SWEEP, repeats)
     theirs = None
     if osim_repeats and opensim_available():
         motion = tmp / f"{name}.mot"
         times = write_motion(motion, names, qs)
-        runs = {
-            n: statistics.median(
-                so_seconds(path, motion, times, n, tmp / f"so_{name}") for _ in range(osim_repeats)
-            )
-            for n in (2, osim_frames)
-        }
-        theirs = per_frame(runs[osim_frames], runs[2], osim_frames)
+        out = tmp / f"so_{name}"
+        theirs = paired_per_frame(
+            lambda: so_seconds(path, motion, times, 2, out),
+            lambda: so_seconds(path, motion, times, osim_frames, out),
+            osim_frames, osim_repeats, timed=True,
+        )  # fmt: skip
     return label, ours, theirs, held
 
 
@@ -185,9 +201,9 @@ def main() -> None:
         tmp = Path(tmp)
         versus = [
             versus_opensim("(e) arm26-like wrapped arm", osim_models.arm26_like_model(),
-                           "arm26_like", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 5, 3, tmp),
+                           "arm26_like", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 15, 3, tmp),
             versus_opensim("(e') = (e) as a 1 s motion", osim_models.arm26_like_model(),
-                           "arm26_motion", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 5, 3, tmp,
+                           "arm26_motion", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 15, 3, tmp,
                            motion=True),
             versus_opensim("(f) large: 37 DOF / 80 muscles", osim_models.large_model(), "large",
                            "ulna_r_q0", 1.2, {}, 3, 0 if quick else 1, tmp, LARGE_OSIM_FRAMES),
