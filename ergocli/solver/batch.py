@@ -39,6 +39,7 @@ CERTIFIED = 1e-12  # |b - A alpha| on rows without a reserve [scaled: rows are O
 MAX_NEWTON = 30  # Newton steps per frame before the frame is left to PIQP
 ROUND_OFF = 64 * np.finfo(float).eps  # per operation chain, in the certificate's bound
 SAMPLE_EVERY = 4  # frames: about half the Newton steps of a sweep's block (upper_body)
+SAMPLE_FROM = 100  # m × n entries from which the sample pays (a 2-DOF arm: 10 % slower with it)
 REGULARISATION = 1e-11  # relative, on the m × m curvature (a row with no segment inside)
 
 
@@ -204,7 +205,7 @@ def solve_dual(
         H = _regularised(rows.curvature(np.broadcast_to(inv2w, (n_frames, n))), eye)
         rhs = b + rows.times(np.broadcast_to(linear * inv2w, (n_frames, n)))
         start = np.linalg.solve(H, rhs[:, :, None])[:, :, 0]
-        if sample and n_frames >= 2 * SAMPLE_EVERY:
+        if sample and n_frames >= 2 * SAMPLE_EVERY and m * n >= SAMPLE_FROM:
             # frames of a sweep follow one another: solve every SAMPLE_EVERY-th first, and
             # start each other frame from its sample where that is closer (smaller gradient)
             pick = np.arange(0, n_frames, SAMPLE_EVERY)
