@@ -30,7 +30,6 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy, as `ergo` (ergocli/entry.py)
 
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -139,17 +138,11 @@ def cold_start(args: list[str], repeats: int = 5) -> float:
     """Median wall time [s] of a fresh ``ergo`` process, with the byte-code cache in place as
     an installed package has it (one run first without PYTHONDONTWRITEBYTECODE, which some
     environments set: without the cache every module is compiled again in every process)."""
-    import os
+    from bench_startup import cold_start as timed
 
-    ergo = Path(sys.executable).parent / "ergo"
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    subprocess.run([str(ergo), *args], cwd=ROOT, check=False, capture_output=True, env=env)
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        subprocess.run([str(ergo), *args], cwd=ROOT, check=False, capture_output=True, env=env)
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    timed(args, 1, env)  # writes the byte-code cache
+    return timed(args, repeats, env)
 
 
 def main() -> None:
