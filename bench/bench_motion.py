@@ -44,20 +44,21 @@ def median_time(fn, repeats: int) -> float:
     return statistics.median(times)
 
 
-def elbow_case():
-    sc = load_scenario(postures_dir() / "elbow_motion.yaml")
+def resampled(posture: str, frames: int = 1000):
+    """A shipped motion scenario resampled to ``frames`` frames, and its trajectory."""
+    sc = load_scenario(postures_dir() / posture)
     spec = sc.spec.model_copy(update={"motion": sc.spec.motion.model_copy(
-        update={"rate": None, "frames": 1000})})  # fmt: skip
+        update={"rate": None, "frames": frames})})  # fmt: skip
     sc = replace(sc, spec=spec)
     return sc, motion_trajectory(sc)
+
+
+def elbow_case():
+    return resampled("elbow_motion.yaml")
 
 
 def upper_body_case():
-    sc = load_scenario(postures_dir() / "bike_stow.yaml")
-    spec = sc.spec.model_copy(update={"motion": sc.spec.motion.model_copy(
-        update={"rate": None, "frames": 1000})})  # fmt: skip
-    sc = replace(sc, spec=spec)
-    return sc, motion_trajectory(sc)
+    return resampled("bike_stow.yaml")
 
 
 def two_dof_case():

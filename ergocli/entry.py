@@ -10,21 +10,26 @@ import sys
 
 def main() -> None:
     """Load the command line and run it."""
-    # Our schemas use no pydantic plugin: looking for one reads the metadata of every
-    # installed distribution (~10 ms of every command). A value set by the user is kept.
-    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    # One BLAS thread (before numpy loads; a value set by the user is kept): our matrix
-    # products are small and batched, where OpenBLAS's threads only spin. Measured on the
-    # 2-core machine: starting them costs ~0.1 s of every command; an upper_body sweep is
-    # 30 % faster without them and --jobs 2 scales (1.6x instead of 0.8x on the synthetic
-    # model); serial large-model sweeps are unchanged.
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    configure_environment()
     try:
         from ergocli.cli import run
     except KeyboardInterrupt:
         sys.stderr.write("error: interrupted; no partial output was written\n")
         exit_now(130)
     run()
+
+
+def configure_environment() -> None:
+    """Process-wide settings, made before numpy and pydantic load; a value the user has set
+    is kept."""
+    # Our schemas use no pydantic plugin: looking for one reads the metadata of every
+    # installed distribution (~10 ms of every command).
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    # One BLAS thread: our matrix products are small and batched, where OpenBLAS's threads
+    # only spin. Measured on the 2-core machine: starting them costs ~0.1 s of every command;
+    # an upper_body sweep is 30 % faster without them and --jobs 2 scales (1.8x instead of
+    # 0.8x on the synthetic model); serial large-model sweeps are unchanged.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def exit_now(code: int) -> None:

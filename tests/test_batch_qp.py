@@ -173,3 +173,24 @@ def test_rows_no_segment_couples_are_solved_apart_with_the_same_optimum(rng):
     assert sol.certified.mean() > 0.9
     for f in np.flatnonzero(sol.certified):
         assert kkt(A[f], b[f], w[f], lin[f], lo, hi, sol.x[f]) < 1e-8
+
+
+def test_the_sampled_start_changes_the_path_not_the_answer(rng):
+    """A block of frames that follow one another (a sweep) and is large enough for the
+    sampled start (m × n >= batch.SAMPLE_FROM): the same certified optimum with and without
+    it, in fewer Newton steps with it."""
+    m, n, frames = 6, 30, 64
+    A0, b0, w0, l0, lo, hi, _ = random_problems(rng, frames=1, m=m, n=n, demand=0.3)
+    drift = np.linspace(0.0, 1.0, frames)[:, None, None]
+    A = A0 * (1.0 + 0.05 * np.sin(3.0 * drift))  # the moment arms change slowly
+    A /= np.abs(A).max(axis=2, keepdims=True)
+    b = b0 * (1.0 + 0.5 * drift[:, :, 0])
+    w, lin = np.repeat(w0, frames, 0), np.repeat(l0, frames, 0)
+    assert m * n >= batch.SAMPLE_FROM
+    sampled = solve_dual(DenseRows(A), b, w, lin, lo, hi, RHO)
+    plain = solve_dual(DenseRows(A), b, w, lin, lo, hi, RHO, sample=False)
+    both = sampled.certified & plain.certified
+    assert both.all()
+    # the optimum is unique (strictly convex in alpha): both reach it, to the certificate
+    np.testing.assert_allclose(sampled.x[both], plain.x[both], atol=1e-10)
+    assert sampled.iterations.sum() < plain.iterations.sum()

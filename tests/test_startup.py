@@ -54,3 +54,40 @@ def test_solve_imports_only_what_it_uses():
     assert "ergocli.model.spec" in mods  # the check sees the loader's imports
     for unused in ("ergocli.contacts", "scipy", "matplotlib", "ergocli.dynamics", "ergocli.osim"):
         assert unused not in mods, unused
+
+
+def test_ergo_sets_one_blas_thread_and_keeps_a_users_value(monkeypatch):
+    """`ergo` runs numpy with one BLAS thread (see ergocli.entry) unless the user chose."""
+    from ergocli import entry
+
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    entry.configure_environment()
+    import os
+
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "3")
+    entry.configure_environment()
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "3"
+
+
+def test_the_ergo_process_runs_numpy_with_one_blas_thread():
+    """What OpenBLAS itself reports inside a process started as `ergo` is (the setting must
+    come before numpy loads to take effect)."""
+    code = (
+        "import os, sys; os.environ.pop('OPENBLAS_NUM_THREADS', None)\n"
+        "from ergocli import entry\nentry.configure_environment()\n"
+        "import numpy, ctypes, glob\n"
+        "lib = glob.glob(os.path.join(os.path.dirname(numpy.__file__), '..', 'scipy_openblas64*',"
+        " 'lib', '*.so'))\n"
+        "lib = lib or glob.glob(os.path.join(os.path.dirname(numpy.__file__), '..', 'numpy.libs',"
+        " '*openblas*'))\n"
+        "f = [getattr(ctypes.CDLL(p), n, None) for p in lib for n in"
+        " ('scipy_openblas_get_num_threads64_', 'openblas_get_num_threads64_',"
+        " 'openblas_get_num_threads')]\n"
+        "f = [g for g in f if g is not None]\n"
+        "print(f[0]() if f else 'unknown')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    if out.stdout.strip() == "unknown":
+        pytest.skip("this numpy's OpenBLAS does not expose its thread count")
+    assert out.stdout.strip() == "1"

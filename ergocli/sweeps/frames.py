@@ -1,7 +1,9 @@
 """Solve many frames of one scenario fast, in fixed blocks.
 
-Frames are solved in blocks of consecutive frames (a size fixed by the model), each block
-with its own PIQP solver (``setup`` on the block's first frame, ``update`` after). Every run
+Frames are solved in blocks of consecutive frames (a size fixed by the model), every frame
+of a block at once by the exact solver of :mod:`ergocli.solver.batch`; the frames it does not
+certify, and problems beyond its size, by one PIQP solver per block (``setup`` once, then
+``update``). Every run
 — serial, with worker processes or on a Dask cluster — cuts the same blocks, so results are
 bit-identical whatever the number of workers.
 """
