@@ -11,7 +11,7 @@ setup:            ## create .venv and install ergocli with its dev extras
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 
 test:             ## run the test suite
-	ERGOCLI_REQUIRE_OPENSIM=1 $(BIN)/python -m pytest  # a missing opensim fails the run (tests/conftest.py)
+	ERGOCLI_REQUIRE_OPENSIM=1 ERGOCLI_REQUIRE_NATIVE=1 $(BIN)/python -m pytest  # a missing opensim or unbuilt C rows fail the run (tests/conftest.py)
 
 lint:             ## ruff lint and format check
 	$(BIN)/ruff check .

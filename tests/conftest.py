@@ -28,6 +28,18 @@ def opensim_required() -> bool:
     return flag not in ("", "0", "false", "no") or ci in ("1", "true", "yes")
 
 
+# The compiled cylinder rows (hatch_build.py) are built at install; without a C compiler
+# ergocli uses the numpy rows. `make test` and CI must test the compiled ones.
+REQUIRE_NATIVE_VAR = "ERGOCLI_REQUIRE_NATIVE"
+
+
+def native_required() -> bool:
+    """True under `make test` or CI, where unbuilt compiled rows must fail the run."""
+    flag = os.environ.get(REQUIRE_NATIVE_VAR, "").strip().lower()
+    ci = os.environ.get("CI", "").strip().lower()
+    return flag not in ("", "0", "false", "no") or ci in ("1", "true", "yes")
+
+
 def pytest_sessionstart(session: pytest.Session) -> None:
     if not opensim_required():
         return

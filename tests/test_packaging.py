@@ -12,6 +12,9 @@ from pathlib import Path
 import pytest
 
 from ergocli import __version__
+from ergocli.model.wrapping.cylinder_native import library_path
+
+from .conftest import native_required
 
 REPO = Path(__file__).resolve().parent.parent
 # pip's words (20.x-26.x) when it cannot install the build backend into its isolated build
@@ -49,3 +52,7 @@ def test_wheel_contains_models_and_scenarios(tmp_path):
     assert "ergocli/cli.py" in names and "ergocli/model/musculoskeletal.py" in names
     for scenario in ("elbow_flexion", "elbow_cocontraction", "elbow_overload", "elbow_ramp"):
         assert f"ergocli/_data/postures/{scenario}.yaml" in names
+    # the compiled cylinder rows (hatch_build.py) ship in a wheel for this platform
+    if native_required():
+        assert f"ergocli/model/wrapping/{library_path().name}" in names
+        assert not wheel.name.endswith("-none-any.whl"), wheel.name

@@ -186,7 +186,25 @@ def _opensim_slides(p1, p2, r1, r2, radius, sweep):
 
 def wrap_cylinder_rows(cyl, p1: np.ndarray, p2: np.ndarray, single: bool) -> WrapBatch:
     """Wrap the pieces p1[g] -> p2[g] (cylinder frame [m], (G, 3)) over ``cyl`` (its
-    ``radius`` and ``length`` may be arrays, one value per row)."""
+    ``radius`` and ``length`` may be arrays, one value per row): the compiled rows where they
+    were built (:mod:`ergocli.model.wrapping.cylinder_native`), else :func:`numpy_rows`; the
+    two agree bit for bit."""
+    from ergocli.model.wrapping import cylinder_native
+
+    if not cylinder_native.available():
+        return numpy_rows(cyl, p1, p2, single)
+    g = len(p1)
+    radius = np.broadcast_to(np.asarray(cyl.radius, dtype=float), (g,))
+    length = np.broadcast_to(np.asarray(cyl.length, dtype=float), (g,))
+    opensim = cyl.tangency == "opensim"
+    status, r1, r2, arc = cylinder_native.cylinder_rows(
+        p1, p2, radius, length, cyl.axis, cyl.sign, opensim, single
+    )
+    return WrapBatch(status, r1, r2, arc)
+
+
+def numpy_rows(cyl, p1: np.ndarray, p2: np.ndarray, single: bool) -> WrapBatch:
+    """:func:`wrap_cylinder_rows` in numpy: every step for all rows at once."""
     g = len(p1)
     r = np.broadcast_to(np.asarray(cyl.radius, dtype=float), (g,))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
