@@ -73,20 +73,40 @@ def per_frame(t_n: float, t_2: float, n: int = N_SWEEP) -> float:
     return (t_n - t_2) / (n - 2)
 
 
-def paired_per_frame(short, long, n: int, repeats: int, timed: bool = False) -> float:
-    """Median over ``repeats`` of (T(n) - T(2)) / (n - 2), each pair of runs back to back so
-    that both see the same state of this shared, noisy machine (``timed``: the callables
-    return their own time [s]; otherwise they are timed here)."""
+def _seconds(fn, timed: bool) -> float:
+    if timed:
+        return fn()
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
-    def seconds(fn) -> float:
-        if timed:
-            return fn()
-        t0 = time.perf_counter()
-        fn()
-        return time.perf_counter() - t0
 
-    short(), long()  # warm-up (imports, first setup)
-    return statistics.median(per_frame(seconds(long), seconds(short), n) for _ in range(repeats))
+def paired_per_frame(short, long, n: int, repeats: int, timed: bool = False) -> list[float]:
+    """(T(n) - T(2)) / (n - 2) of ``repeats`` pairs of runs, each pair back to back so that
+    both see the same state of this shared, noisy machine (``timed``: the callables return
+    their own time [s]; otherwise they are timed here). No warm-up: see :func:`versus`."""
+    return [per_frame(_seconds(long, timed), _seconds(short, timed), n) for _ in range(repeats)]
+
+
+def versus(ours, theirs, n_ours: int, n_theirs: int, repeats: int, rounds: int):
+    """Per-frame times [s] of ergo and OpenSim, and OpenSim's / ergo's ratio, measured in
+    alternation: ``rounds`` rounds of ``repeats`` // ``rounds`` ergo pairs then one OpenSim
+    pair, so that a slow spell of the machine falls on both programs, not on one. ``ours``
+    and ``theirs`` are (short, long) callables (OpenSim's return their own time); ``theirs``
+    None: ergo alone, ``repeats`` pairs. Medians; the ratio is the median of the rounds'."""
+    ours[0](), ours[1]()  # warm-up (imports, first setup)
+    if theirs is None or rounds == 0:
+        return statistics.median(paired_per_frame(*ours, n_ours, repeats)), None, None
+    theirs[0]()  # OpenSim's warm-up: its import and first model load (2 frames)
+    per_round = max(1, repeats // rounds)
+    ergo, osim, ratios = [], [], []
+    for _ in range(rounds):
+        mine = paired_per_frame(*ours, n_ours, per_round)
+        (other,) = paired_per_frame(*theirs, n_theirs, 1, timed=True)
+        ergo += mine
+        osim.append(other)
+        ratios.append(other / statistics.median(mine))
+    return statistics.median(ergo), statistics.median(osim), statistics.median(ratios)
 
 
 def versus_opensim(
@@ -120,18 +140,19 @@ def versus_opensim(
         frames = {n: FrameSet(qs[:n], np.zeros((n, 0))) for n in (2, N_SWEEP)}
         run = {n: (lambda f=f: run_frames(sc, f)) for n, f in frames.items()}
         held = int(run_frames(sc, frames[N_SWEEP]).optimal.sum())
-    ours = paired_per_frame(run[2], run[N_SWEEP], N_SWEEP, repeats)
     theirs = None
     if osim_repeats and opensim_available():
         motion = tmp / f"{name}.mot"
         times = write_motion(motion, names, qs)
         out = tmp / f"so_{name}"
-        theirs = paired_per_frame(
+        theirs = (
             lambda: so_seconds(path, motion, times, 2, out),
             lambda: so_seconds(path, motion, times, osim_frames, out),
-            osim_frames, osim_repeats, timed=True,
-        )  # fmt: skip
-    return label, ours, theirs, held
+        )
+    ours, theirs, ratio = versus(
+        (run[2], run[N_SWEEP]), theirs, N_SWEEP, osim_frames, repeats, osim_repeats
+    )
+    return label, ours, theirs, ratio, held
 
 
 def cold_start(args: list[str], repeats: int = 5) -> float:
@@ -192,7 +213,7 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        versus = [
+        rows_vs = [
             versus_opensim("(e) arm26-like wrapped arm", osim_models.arm26_like_model(),
                            "arm26_like", "elbow_flex", 2.4, {"shoulder_flex": 0.3}, 15, 3, tmp),
             versus_opensim("(e') = (e) as a 1 s motion", osim_models.arm26_like_model(),
@@ -203,9 +224,9 @@ def main() -> None:
         ]  # fmt: skip
     head = ("case (200 elbow angles)", "ergo ms/frame", "OpenSim ms/frame", "ratio", "held")
     print(f"{head[0]:36} {head[1]:>13} {head[2]:>16} {head[3]:>7} {head[4]:>5}")
-    for label, ours, theirs, held in versus:
+    for label, ours, theirs, ratio, held in rows_vs:
         osim_ms = "n/a" if theirs is None else f"{1e3 * theirs:16.3f}"
-        ratio = "n/a" if theirs is None else f"{theirs / ours:6.0f}x"
+        ratio = "n/a" if theirs is None else f"{ratio:6.0f}x"
         print(f"{label:36} {1e3 * ours:13.4f} {osim_ms:>16} {ratio:>7} {held:5d}")
     print("target: OpenSim / ergo >= 100x (per frame = (T(200) - T(2)) / 198, both)")
     print()

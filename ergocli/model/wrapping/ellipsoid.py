@@ -35,7 +35,6 @@ from ergocli.model.wrapping.ellipsoid_geometry import Section, closest_in_sectio
 from ergocli.model.wrapping.surface import (
     INSIDE,
     NO_WRAP,
-    WrapBatch,
     WrapHit,
     WrapStatus,
     WrapSurface,
@@ -51,7 +50,7 @@ FAN_SAMPLES = 300  # the fan's sample spacing along the chord (its 298 inner poi
 AXIAL_END_BLEND = 0.3  # the axial point fades out when it falls this close to a chord end
 INSIDE_TOLERANCE = 1e-4  # an end is inside when sum (x_i / a_i)² - 1 < -this
 COLLINEAR_TOLERANCE = 1e-4  # ends seen from the centre in (nearly) the same direction: no wrap
-MARGIN = 1e-9  # array code decides a row only this far from a threshold (see _wrap_rows)
+MARGIN = 1e-9  # array code decides a row only this far from a threshold (see _screen)
 
 
 class WrapEllipsoid(WrapSurface):
@@ -93,10 +92,10 @@ class WrapEllipsoid(WrapSurface):
         r1, r2 = section.point(t1) / scale, section.point(t2) / scale
         return WrapHit(WrapStatus.MANDATORY, r1, r2, arc / scale)
 
-    def _wrap_rows(self, p1, p2, method: str, single: bool):
-        """:meth:`wrap` row by row, after sorting out in array code the rows that clearly
-        cannot wrap (an end inside, ends in one direction, no crossing: by a margin of 1e-9
-        so that no row near a threshold is decided differently from :meth:`wrap`)."""
+    def _screen(self, p1, p2):
+        """The rows that clearly cannot wrap, sorted out in array code (an end inside, ends in
+        one direction, no crossing), by a margin of 1e-9 so that no row near a threshold is
+        decided differently from :meth:`wrap`; the others are left to :meth:`wrap`."""
         scale = 3.0 / float(np.sum(self.radii))
         a, q1, q2 = self.radii * scale, p1 * scale, p2 * scale
         level1 = np.sum((q1 / a) ** 2, axis=1) - 1.0
@@ -121,14 +120,7 @@ class WrapEllipsoid(WrapSurface):
             | ((disc > MARGIN) & ((l2 < -MARGIN) | (l2 > 1.0 + MARGIN)))
         )
         status = np.where(inside, int(WrapStatus.INSIDE), int(WrapStatus.NO_WRAP))
-        r1, r2, arc = np.zeros_like(p1), np.zeros_like(p2), np.zeros(len(p1))
-        touched = np.zeros(len(p1), dtype=bool)
-        for k in np.flatnonzero(~inside & ~straight):
-            hit = self.wrap(p1[k], p2[k], method, single)
-            status[k], arc[k] = int(hit.status), hit.arc_m
-            if hit.r1 is not None:
-                r1[k], r2[k], touched[k] = hit.r1, hit.r2, True
-        return WrapBatch(status.astype(np.intp), r1, r2, arc, touched)
+        return status, ~inside & ~straight
 
     # ------------------------------------------------------------------------ c1
     @staticmethod

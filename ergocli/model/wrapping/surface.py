@@ -174,12 +174,35 @@ class WrapSurface(ABC):
     ) -> WrapBatch:
         """Wrap G pieces p1[g] -> p2[g], (G, 3) each: :meth:`wrap` row by row.
 
-        Pieces repeated bit for bit are wrapped once: within the call (a sweep that does not
-        move the bodies of the piece and the surface relative to each other) and from the
-        previous call with the same method (the next pass over a path with several wraps,
-        where this surface's piece did not change). Surfaces with array code for every frame
-        at once override :meth:`_wrap_rows`.
+        Rows that array code can decide (:meth:`_screen`: an end inside, no crossing) are
+        decided there. Of the others, pieces repeated bit for bit are wrapped once: within
+        the call (a sweep that does not move the bodies of the piece and the surface relative
+        to each other) and from the previous call with the same method (the next pass over a
+        path with several wraps, where this surface's piece did not change). Surfaces with
+        array code for every frame at once override :meth:`_wrap_rows`.
         """
+        screen = self._screen(p1, p2)
+        if screen is None:
+            return self._unique_rows(p1, p2, method, single)
+        status, open_rows = screen
+        g = len(p1)
+        out = WrapBatch(status.astype(np.intp), np.zeros((g, 3)), np.zeros((g, 3)),
+                        np.zeros(g), np.zeros(g, dtype=bool))  # fmt: skip
+        rows = np.flatnonzero(open_rows)
+        if len(rows):
+            hits = self._unique_rows(p1[rows], p2[rows], method, single)
+            out.status[rows], out.r1[rows], out.r2[rows] = hits.status, hits.r1, hits.r2
+            out.arc_m[rows] = hits.arc_m
+            out.touched[rows] = True if hits.touched is None else hits.touched
+        return out
+
+    def _screen(self, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """Statuses (G,) of the rows array code decides without :meth:`wrap` (only NO_WRAP
+        or INSIDE), and which rows it leaves to :meth:`wrap` (G,); None: it decides none."""
+        return None
+
+    def _unique_rows(self, p1, p2, method: str, single: bool) -> WrapBatch:
+        """:meth:`_wrap_rows` of the distinct pieces only (within the call and the last)."""
         ends = np.ascontiguousarray(np.concatenate((p1, p2), axis=1), dtype=float)
         # bit for bit: -0.0 is not 0.0 here (atan2 tells them apart)
         keys = ends.view(np.dtype((np.void, ends.itemsize * 6))).reshape(-1)
