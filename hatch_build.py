@@ -3,7 +3,7 @@
 ``ergocli/model/wrapping/cylinder_rows.c`` is plain C (no Python headers) and becomes
 ``_cylinder_rows.so`` next to it, loaded with ctypes at run time
 (``ergocli/model/wrapping/cylinder_native.py``). It is built with the system's C compiler
-(``$CC``, else Python's, else ``cc``), without fused multiply-adds or fast-math, so that its
+(``$CC``, else Python's, cc, gcc or clang), without fused multiply-adds or fast-math, so that its
 numbers equal the numpy rows' bit for bit. Without a compiler the build goes on, says so, and
 ergocli uses the numpy rows: the same numbers, more slowly.
 """
@@ -28,31 +28,38 @@ def library_name() -> str:
     return "_cylinder_rows" + suffix
 
 
-def compiler() -> list[str]:
-    cc = os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc"
-    return shlex.split(cc)
+def compilers() -> list[list[str]]:
+    """The C compilers to try, in order: ``$CC`` alone if set, else Python's own, cc, gcc and
+    clang."""
+    if os.environ.get("CC"):
+        return [shlex.split(os.environ["CC"])]
+    found = [shlex.split(sysconfig.get_config_var("CC") or "cc"), ["cc"], ["gcc"], ["clang"]]
+    return [c for i, c in enumerate(found) if c and c not in found[:i]]
 
 
 def build(root: Path) -> Path | None:
     """Compile the rows into the source tree; the library's path, or None (and why, on
-    stderr) when it could not be built."""
+    stderr) when no compiler could build it."""
     source = root / SOURCE
     target = source.with_name(library_name())
     tmp = target.with_name(target.name + ".tmp")
-    cmd = [*compiler(), *FLAGS, "-o", str(tmp), str(source), "-lm"]
-    try:
-        done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    except (OSError, subprocess.TimeoutExpired) as e:
-        print(f"ergocli: no compiled cylinder rows ({e}); the numpy rows will be used",
-              file=sys.stderr)  # fmt: skip
-        return None
-    if done.returncode != 0:
-        print(f"ergocli: compiling {SOURCE} failed; the numpy rows will be used:\n"
-              f"{done.stderr[-2000:]}", file=sys.stderr)  # fmt: skip
+    why = []
+    for cc in compilers():
+        cmd = [*cc, *FLAGS, "-o", str(tmp), str(source), "-lm"]
+        try:
+            done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            why.append(f"{cc[0]}: {e}")
+            continue
+        if done.returncode == 0:
+            os.replace(tmp, target)  # a running ergo never loads a half-written library
+            return target
+        why.append(f"{cc[0]}: {done.stderr.strip()[-1000:]}")
         tmp.unlink(missing_ok=True)
-        return None
-    os.replace(tmp, target)  # a running ergo never loads a half-written library
-    return target
+    target.unlink(missing_ok=True)  # never leave a library built from older source
+    print(f"ergocli: could not compile {SOURCE}; the numpy rows will be used (the same "
+          "results, more slowly):\n  " + "\n  ".join(why), file=sys.stderr)  # fmt: skip
+    return None
 
 
 class NativeRowsHook(BuildHookInterface):
