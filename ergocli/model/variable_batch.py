@@ -212,6 +212,21 @@ class _Batch:
         obj = self.stack.obj
         return a[1] >= 0 and b[1] >= 0 and obj[a[1]] == obj[b[1]]
 
+    def at_joint(self, table: np.ndarray, joints: np.ndarray) -> np.ndarray:
+        """``table`` (F, njoints, ...) at each row's frame and the joint of its segment
+        (``joints``: (S,)), (N, ...): a view for a stack of one segment, else one copy."""
+        if len(joints) == 1:
+            return table[:, joints[0]]
+        rows = table[:, joints]  # (F, S, ...)
+        return np.swapaxes(rows, 0, 1).reshape(len(self.seg), *table.shape[2:])
+
+    def per_row(self, values: np.ndarray) -> np.ndarray:
+        """Per-segment ``values`` (S, ...) for every row (N, ...); a stack of one segment
+        gives its value once, to broadcast."""
+        if len(values) == 1:
+            return values[0]
+        return np.repeat(values, self.n_frames, axis=0)
+
     # ------------------------------------------------------------------ current path
     def points(self) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
         """World positions (N, P, 3) of every path point, their velocities per unit rate of
@@ -220,24 +235,23 @@ class _Batch:
         from ergocli.model.variable_paths import CONDITIONAL_TOLERANCE
 
         st, q = self.stack, self.coords
-        seg, frame = self.seg, self.frame
-        n = len(seg)
+        n = len(self.seg)
         pos = np.empty((n, st.n_points, 3))
         dpos = np.zeros((n, st.n_points, 3)) if any(st.moving) else None
         active = None
         if any(a is not None for a in st.active):
             active = np.ones((n, st.n_points), dtype=bool)
         for i in range(st.n_points):
-            joint = st.point_joint[seg, i]
-            R, t = self.rot[frame, joint], self.trans[frame, joint]
+            joint = st.point_joint[:, i]
+            R, t = self.at_joint(self.rot, joint), self.at_joint(self.trans, joint)
             if st.active[i] is not None:
                 cols, lo, hi = st.active[i]
-                value = q[frame, cols[seg]]
-                active[:, i] = (lo[seg] - CONDITIONAL_TOLERANCE <= value) & (
-                    value <= hi[seg] + CONDITIONAL_TOLERANCE
+                value = self.at_joint(q, cols)
+                active[:, i] = (self.per_row(lo) - CONDITIONAL_TOLERANCE <= value) & (
+                    value <= self.per_row(hi) + CONDITIONAL_TOLERANCE
                 )
             if not st.moving[i]:
-                pos[:, i] = rotate(R, st.point_local[seg, i]) + t  # as the scalar route's
+                pos[:, i] = rotate(R, self.per_row(st.point_local[:, i])) + t  # as the scalar's
                 continue
             p = st.paths[0].points[i]  # a stack with a moving point holds one segment
             c, fns, lo, hi = p.moving
@@ -301,11 +315,12 @@ class _Batch:
     def surface_frame(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Wrap k's frame in world for every row: axes (N, 3, 3) and origin (N, 3) [m]."""
         if k not in self._frames:
-            st, seg, frame = self.stack, self.seg, self.frame
-            joint = st.wrap_joint[seg, k]
-            R = self.rot[frame, joint]
-            to_world = compose(R, st.wrap_rotation[seg, k])
-            origin = rotate(R, st.wrap_translation[seg, k]) + self.trans[frame, joint]
+            st = self.stack
+            joint = st.wrap_joint[:, k]
+            R = self.at_joint(self.rot, joint)
+            to_world = compose(R, self.per_row(st.wrap_rotation[:, k]))
+            origin = rotate(R, self.per_row(st.wrap_translation[:, k]))
+            origin = origin + self.at_joint(self.trans, joint)
             self._frames[k] = (to_world, origin)
         return self._frames[k]
 
@@ -357,8 +372,9 @@ class _Batch:
         """Wrap surface k on the group's paths: the groups it splits into by the piece
         wrapped, each with its rows' statuses (as _wrap_one returns them) in column i."""
         to_world, origin = self.surface_frame(k)
-        to_world, origin = to_world[g.idx], origin[g.idx]
         n = len(g.idx)
+        if n < len(self.seg):  # (a group of every row holds them in order)
+            to_world, origin = to_world[g.idx], origin[g.idx]
         status = np.full(n, NO_WRAP, dtype=np.intp)
         best_at = np.full(n, -1, dtype=np.intp)
         best_change = np.full(n, math.inf)
