@@ -349,7 +349,9 @@ class _Batch:
         fresh = None
         if len(seg) > 1:
             bits = ends.view(np.int64)  # bit for bit: -0.0 is not 0.0 here (atan2 tells)
-            same = np.all(bits[1:] == bits[:-1], axis=1) & (seg[1:] == seg[:-1])
+            same = seg[1:] == seg[:-1]
+            for c in range(bits.shape[1]):  # (not np.all(axis=1): a reduction per row)
+                same &= bits[1:, c] == bits[:-1, c]
             if np.any(same):
                 fresh = np.concatenate(([True], ~same))
         if fresh is not None:

@@ -98,15 +98,15 @@ class WrapEllipsoid(WrapSurface):
         decided differently from :meth:`wrap`; the others are left to :meth:`wrap`."""
         scale = 3.0 / float(np.sum(self.radii))
         a, q1, q2 = self.radii * scale, p1 * scale, p2 * scale
-        level1 = np.sum((q1 / a) ** 2, axis=1) - 1.0
-        level2 = np.sum((q2 / a) ** 2, axis=1) - 1.0
+        level1 = _dot(q1 / a, q1 / a) - 1.0
+        level2 = _dot(q2 / a, q2 / a) - 1.0
         inside = (level1 < -INSIDE_TOLERANCE - MARGIN) | (level2 < -INSIDE_TOLERANCE - MARGIN)
-        n1, n2 = np.linalg.norm(q1, axis=1), np.linalg.norm(q2, axis=1)
+        n1, n2 = np.sqrt(_dot(q1, q1)), np.sqrt(_dot(q2, q2))
         with np.errstate(divide="ignore", invalid="ignore"):
-            cos = np.sum(q1 * q2, axis=1) / (n1 * n2)
+            cos = _dot(q1, q2) / (n1 * n2)
             d, f = (q1 - q2) / a, q2 / a
-            qa, qb = np.sum(d * d, axis=1), 2.0 * np.sum(d * f, axis=1)
-            qc = np.sum(f * f, axis=1) - 1.0
+            qa, qb = _dot(d, d), 2.0 * _dot(d, f)
+            qc = _dot(f, f) - 1.0
             disc = qb * qb - 4.0 * qa * qc
             root = np.sqrt(np.maximum(disc, 0.0))
             l1, l2 = (-qb + root) / (2.0 * qa), (-qb - root) / (2.0 * qa)
@@ -189,6 +189,12 @@ class WrapEllipsoid(WrapSurface):
         pulled = reflected.copy()
         pulled[self.axis] *= 1.0 - fan_weight
         return closest_point(pulled, a, fallback=pulled), reflected
+
+
+def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise u · v of (G, 3) arrays, a column at a time (a reduction over each row's three
+    components costs a call per row)."""
+    return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1] + u[:, 2] * v[:, 2]
 
 
 def _level(p: np.ndarray, a: np.ndarray) -> float:
