@@ -24,6 +24,7 @@ FLAGS = ["-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-
 
 
 def library_name() -> str:
+    """The library's file name (ergocli/model/wrapping/cylinder_native.py loads it)."""
     suffix = ".dylib" if sys.platform == "darwin" else ".dll" if os.name == "nt" else ".so"
     return "_cylinder_rows" + suffix
 

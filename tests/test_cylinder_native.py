@@ -25,7 +25,7 @@ from .conftest import REQUIRE_NATIVE_VAR, native_required
 
 needs_native = pytest.mark.skipif(
     not cylinder_native.available() and not native_required(),
-    reason="the compiled cylinder rows were not built here (no C compiler at install)",
+    reason="the compiled cylinder rows are not in use here (not built at install, or ERGOCLI_NATIVE=0)",
 )
 
 
@@ -63,6 +63,7 @@ def test_compiled_rows_equal_numpy_rows(axis, sign, tangency, single):
     radius, length = rng.uniform(0.005, 0.03, len(p1)), rng.uniform(0.02, 0.2, len(p1))
     cyl = SimpleNamespace(radius=radius, length=length, axis=axis, sign=sign,
                           tangency=tangency, constrained=sign != 0)  # fmt: skip
+    assert cylinder_native.available()  # else both sides below are the numpy rows
     with np.errstate(all="ignore"):
         ref = numpy_rows(cyl, p1, p2, single)
     fast = wrap_cylinder_rows(cyl, p1, p2, single)
@@ -82,6 +83,7 @@ def test_models_equal_with_numpy_rows(name, monkeypatch, tmp_path):
     rng = np.random.default_rng(1)
     qs = rng.uniform(model.lower, model.upper, (60, model.nv))
     kin = model.kinematics(qs)
+    assert cylinder_native.available()
     fast = model.paths.geometry(kin, model.nv)
     monkeypatch.setattr(cylinder_native, "_ROWS", None)
     assert not cylinder_native.available()

@@ -24,7 +24,7 @@ SOURCE = Path(__file__).with_name("cylinder_rows.c")
 
 
 def library_path() -> Path:
-    """Where the built library lies (next to its source)."""
+    """Where the built library lies (next to its source; the name hatch_build.py gives it)."""
     suffix = ".dylib" if sys.platform == "darwin" else ".dll" if os.name == "nt" else ".so"
     return SOURCE.with_name("_cylinder_rows" + suffix)
 
