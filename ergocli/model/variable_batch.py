@@ -198,7 +198,6 @@ class _Batch:
         n_seg, n_w = len(stack.paths), stack.n_wraps
         n = n_seg * n_frames
         self.seg = np.repeat(np.arange(n_seg), n_frames)  # each row's segment in the stack
-        self.frame = np.tile(np.arange(n_frames), n_seg)  # ... and frame
         self.stale = stack.stale
         self.seen_pos = np.zeros((n, n_w, 2, 3)) if self.stale else None
         self.seen_set = np.zeros((n, n_w, 2), dtype=bool) if self.stale else None

@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 
+from ergocli.model.wrapping.cylinder_batch import _dot  # a column at a time
 from ergocli.model.wrapping.ellipsoid_geometry import Section, closest_in_section, closest_point
 from ergocli.model.wrapping.surface import (
     INSIDE,
@@ -189,12 +190,6 @@ class WrapEllipsoid(WrapSurface):
         pulled = reflected.copy()
         pulled[self.axis] *= 1.0 - fan_weight
         return closest_point(pulled, a, fallback=pulled), reflected
-
-
-def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Row-wise u · v of (G, 3) arrays, a column at a time (a reduction over each row's three
-    components costs a call per row)."""
-    return u[:, 0] * v[:, 0] + u[:, 1] * v[:, 1] + u[:, 2] * v[:, 2]
 
 
 def _level(p: np.ndarray, a: np.ndarray) -> float:
